@@ -1,0 +1,1 @@
+# sov-sim: the scene simulator (issue 2)

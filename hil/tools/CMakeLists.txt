@@ -1,0 +1,1 @@
+# dataset import and evaluation tools

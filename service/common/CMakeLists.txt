@@ -1,0 +1,2 @@
+sov_add_component(sov_common
+  SOURCES src/atomic_file.cpp)

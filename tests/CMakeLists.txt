@@ -1,0 +1,3 @@
+# One folder of tests a component; each uses sov_add_test (cmake/SovComponent.cmake).
+add_subdirectory(recording)
+add_subdirectory(scene)
