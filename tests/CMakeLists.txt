@@ -1,3 +1,5 @@
 # One folder of tests a component; each uses sov_add_test (cmake/SovComponent.cmake).
 add_subdirectory(recording)
 add_subdirectory(scene)
+add_subdirectory(sim)
+add_subdirectory(belt_protocol)

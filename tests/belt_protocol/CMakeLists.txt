@@ -1,0 +1,1 @@
+# belt protocol tests

@@ -1,0 +1,1 @@
+# sov-sim tests
