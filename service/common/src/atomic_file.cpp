@@ -10,8 +10,7 @@
 namespace sov {
 
 AtomicTextFile::AtomicTextFile(std::filesystem::path target)
-    : target_(std::move(target)),
-      temp_(target_.string() + ".partial." + std::to_string(::getpid())) {}
+    : target_(std::move(target)), temp_(target_.string() + ".partial." + std::to_string(::getpid())) {}
 
 AtomicTextFile::~AtomicTextFile() {
   if (!committed_) {

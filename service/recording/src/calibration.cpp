@@ -39,25 +39,24 @@ Status expect_shape(const cv::Mat& m, int rows, int cols, const std::filesystem:
                     const std::string& key) {
   if (m.rows == rows && m.cols == cols) return {};
   std::ostringstream os;
-  os << where_key(file, key) << " must be " << rows << "x" << cols << ", got " << m.rows << "x"
-     << m.cols;
+  os << where_key(file, key) << " must be " << rows << "x" << cols << ", got " << m.rows << "x" << m.cols;
   return make_error(ErrorCode::kInvalidInput, os.str());
 }
 
-Result<int> read_int(const cv::FileStorage& fs, const std::filesystem::path& file,
-                     const std::string& key) {
+Result<int> read_int(const cv::FileStorage& fs, const std::filesystem::path& file, const std::string& key) {
   cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) {
     return make_error(ErrorCode::kInvalidInput, where_key(file, key) + " is missing");
   }
-  if (!node.isInt()) return make_error(ErrorCode::kInvalidInput, where_key(file, key) + " must be an integer");
+  if (!node.isInt())
+    return make_error(ErrorCode::kInvalidInput, where_key(file, key) + " must be an integer");
   return static_cast<int>(node);
 }
 
 }  // namespace
 
-StereoCalibration StereoCalibration::rectified_rig(int width, int height, double f_px, double cx,
-                                                   double cy, double baseline_m) {
+StereoCalibration StereoCalibration::rectified_rig(int width, int height, double f_px, double cx, double cy,
+                                                   double baseline_m) {
   StereoCalibration c;
   c.image_width = width;
   c.image_height = height;
@@ -72,7 +71,9 @@ StereoCalibration StereoCalibration::rectified_rig(int width, int height, double
 }
 
 Status validate_calibration(const StereoCalibration& c, const std::string& where) {
-  auto bad = [&](const std::string& what) { return make_error(ErrorCode::kInvalidInput, where + ": " + what); };
+  auto bad = [&](const std::string& what) {
+    return make_error(ErrorCode::kInvalidInput, where + ": " + what);
+  };
   if (c.image_width <= 0 || c.image_height <= 0 || c.image_width > 16384 || c.image_height > 16384) {
     return bad("image_width and image_height must be in 1..16384");
   }
@@ -153,7 +154,8 @@ Result<StereoCalibration> read_calibration(const std::filesystem::path& file) {
     if (specs[i].rows > 0) {
       cv::Mat shaped = m[i];
       if (std::string(specs[i].key) == "T" && shaped.rows == 1 && shaped.cols == 3) shaped = shaped.t();
-      if (auto s = expect_shape(shaped, specs[i].rows, specs[i].cols, file, specs[i].key); !s) return s.error();
+      if (auto s = expect_shape(shaped, specs[i].rows, specs[i].cols, file, specs[i].key); !s)
+        return s.error();
       m[i] = shaped;
     }
   }
@@ -165,7 +167,8 @@ Result<StereoCalibration> read_calibration(const std::filesystem::path& file) {
   c.T = cv::Vec3d(m[5].at<double>(0), m[5].at<double>(1), m[5].at<double>(2));
   auto rect = read_int(fs, file, "rectified");
   if (!rect) return rect.error();
-  if (*rect != 0 && *rect != 1) return make_error(ErrorCode::kInvalidInput, where_key(file, "rectified") + " must be 0 or 1");
+  if (*rect != 0 && *rect != 1)
+    return make_error(ErrorCode::kInvalidInput, where_key(file, "rectified") + " must be 0 or 1");
   c.rectified = *rect == 1;
   auto imu = read_matrix(fs, file, "T_imu_cam0", false);
   if (!imu) return imu.error();
@@ -179,7 +182,8 @@ Result<StereoCalibration> read_calibration(const std::filesystem::path& file) {
 
 Status write_calibration(const std::filesystem::path& file, const StereoCalibration& c) {
   if (auto s = validate_calibration(c, file.string()); !s) return s;
-  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  cv::FileStorage fs(".yaml",
+                     cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs << "image_width" << c.image_width << "image_height" << c.image_height;
   fs << "K0" << cv::Mat(c.K0) << "D0" << c.D0 << "K1" << cv::Mat(c.K1) << "D1" << c.D1;
   fs << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T);

@@ -20,7 +20,8 @@ Result<PngInfo> check_png(const std::filesystem::path& file) {
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   std::array<unsigned char, 33> head{};  // signature + IHDR chunk (4 len, 4 type, 13 data, 4 crc)
   in.read(reinterpret_cast<char*>(head.data()), head.size());
-  if (in.gcount() != static_cast<std::streamsize>(head.size()) || std::memcmp(head.data(), kSignature, 8) != 0) {
+  if (in.gcount() != static_cast<std::streamsize>(head.size()) ||
+      std::memcmp(head.data(), kSignature, 8) != 0) {
     return make_error(ErrorCode::kInvalidInput, file.string() + ": not a PNG image");
   }
   if (be32(&head[8]) != 13 || std::memcmp(&head[12], "IHDR", 4) != 0) {

@@ -55,7 +55,8 @@ Status check_image(const fs::path& file, const StereoCalibration& calib, const f
   if (file.extension() != ".png") {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
-      return make_error(ErrorCode::kNotFound, file.string() + ": missing image (listed at " + at(csv, line, "") + ")");
+      return make_error(ErrorCode::kNotFound,
+                        file.string() + ": missing image (listed at " + at(csv, line, "") + ")");
     }
     return {};
   }
@@ -66,9 +67,9 @@ Status check_image(const fs::path& file, const StereoCalibration& calib, const f
   }
   if (info->width != calib.image_width || info->height != calib.image_height) {
     return make_error(ErrorCode::kInvalidInput,
-                      file.string() + ": image is " + std::to_string(info->width) + "x" + std::to_string(info->height) +
-                          " but calib.yaml says " + std::to_string(calib.image_width) + "x" +
-                          std::to_string(calib.image_height));
+                      file.string() + ": image is " + std::to_string(info->width) + "x" +
+                          std::to_string(info->height) + " but calib.yaml says " +
+                          std::to_string(calib.image_width) + "x" + std::to_string(calib.image_height));
   }
   if (info->bit_depth != 8) {
     return make_error(ErrorCode::kInvalidInput, file.string() + ": camera images must be 8-bit");
@@ -83,8 +84,10 @@ Result<cv::Mat> decode_image(const fs::path& file) {
   } catch (const cv::Exception& e) {
     return make_error(ErrorCode::kInvalidInput, file.string() + ": cannot decode image: " + e.err);
   }
-  if (img.empty()) return make_error(ErrorCode::kInvalidInput, file.string() + ": unreadable or corrupt image");
-  if (img.depth() != CV_8U) return make_error(ErrorCode::kInvalidInput, file.string() + ": camera images must be 8-bit");
+  if (img.empty())
+    return make_error(ErrorCode::kInvalidInput, file.string() + ": unreadable or corrupt image");
+  if (img.depth() != CV_8U)
+    return make_error(ErrorCode::kInvalidInput, file.string() + ": camera images must be 8-bit");
   if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2BGR);
   if (img.channels() != 1 && img.channels() != 3) {
     return make_error(ErrorCode::kInvalidInput, file.string() + ": images must be grey or BGR");
@@ -101,7 +104,8 @@ Result<cv::Mat> load_u16_if_present(const fs::path& file, const cv::Size& size) 
   if (m.empty() || m.type() != CV_16UC1) {
     return make_error(ErrorCode::kInvalidInput, file.string() + ": must be a single-channel uint16 PNG");
   }
-  if (m.size() != size) return make_error(ErrorCode::kInvalidInput, file.string() + ": size differs from calib.yaml");
+  if (m.size() != size)
+    return make_error(ErrorCode::kInvalidInput, file.string() + ": size differs from calib.yaml");
   return m;
 }
 
@@ -148,7 +152,8 @@ Result<std::vector<PoseSample>> read_poses(const fs::path& csv) {
     p.p = {v[0], v[1], v[2]};
     p.q_wxyz = {v[3], v[4], v[5], v[6]};
     const double n = cv::norm(p.q_wxyz);
-    if (std::abs(n - 1.0) > 1e-3) return make_error(ErrorCode::kInvalidInput, at(csv, row.line, "quaternion is not unit length"));
+    if (std::abs(n - 1.0) > 1e-3)
+      return make_error(ErrorCode::kInvalidInput, at(csv, row.line, "quaternion is not unit length"));
     out.push_back(p);
   }
   return out;
@@ -166,7 +171,8 @@ Result<std::vector<std::string>> read_objects(const fs::path& file) {
     if (line.empty()) continue;
     auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (j.is_discarded() || !j.is_object() || !j.contains("t")) {
-      return make_error(ErrorCode::kInvalidInput, at(file, number, "not a JSON scene frame with a \"t\" field"));
+      return make_error(ErrorCode::kInvalidInput,
+                        at(file, number, "not a JSON scene frame with a \"t\" field"));
     }
     out.push_back(std::move(line));
   }
@@ -177,7 +183,8 @@ Result<std::vector<std::string>> read_objects(const fs::path& file) {
 
 Result<RecordingReader> RecordingReader::open(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return make_error(ErrorCode::kNotFound, dir.string() + ": not a recording folder");
+  if (!fs::is_directory(dir, ec))
+    return make_error(ErrorCode::kNotFound, dir.string() + ": not a recording folder");
   RecordingReader r;
   r.dir_ = dir;
   auto calib = read_calibration(dir / "calib.yaml");
@@ -193,16 +200,17 @@ Result<RecordingReader> RecordingReader::open(const fs::path& dir) {
   const std::size_t n = std::min(cam0->t.size(), cam1->t.size());
   for (std::size_t i = 0; i < n; ++i) {
     if (cam0->t[i] != cam1->t[i]) {
-      return make_error(ErrorCode::kInvalidInput,
-                        at(csv1, cam1->lines[i], "cam0/cam1 timestamp mismatch: " + std::to_string(cam1->t[i]) +
-                                                     " where cam0/data.csv line " + std::to_string(cam0->lines[i]) +
-                                                     " has " + std::to_string(cam0->t[i])));
+      return make_error(
+          ErrorCode::kInvalidInput,
+          at(csv1, cam1->lines[i],
+             "cam0/cam1 timestamp mismatch: " + std::to_string(cam1->t[i]) + " where cam0/data.csv line " +
+                 std::to_string(cam0->lines[i]) + " has " + std::to_string(cam0->t[i])));
     }
   }
   if (cam0->t.size() != cam1->t.size()) {
-    return make_error(ErrorCode::kInvalidInput,
-                      csv1.string() + ": cam0/cam1 timestamp mismatch: cam0 has " + std::to_string(cam0->t.size()) +
-                          " frames, cam1 " + std::to_string(cam1->t.size()));
+    return make_error(ErrorCode::kInvalidInput, csv1.string() + ": cam0/cam1 timestamp mismatch: cam0 has " +
+                                                    std::to_string(cam0->t.size()) + " frames, cam1 " +
+                                                    std::to_string(cam1->t.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (auto s = check_image(cam0->files[i], r.calib_, csv0, cam0->lines[i]); !s) return s.error();
@@ -229,7 +237,8 @@ Result<RecordingReader> RecordingReader::open(const fs::path& dir) {
 }
 
 Result<StereoImages> RecordingReader::load_frame(std::size_t i) const {
-  if (i >= frames_.size()) return make_error(ErrorCode::kInvalidInput, dir_.string() + ": no frame " + std::to_string(i));
+  if (i >= frames_.size())
+    return make_error(ErrorCode::kInvalidInput, dir_.string() + ": no frame " + std::to_string(i));
   const FrameEntry& f = frames_[i];
   StereoImages out;
   out.t = f.t;
@@ -246,7 +255,8 @@ Result<StereoImages> RecordingReader::load_frame(std::size_t i) const {
 }
 
 Result<cv::Mat> RecordingReader::load_gt_depth(std::size_t i) const {
-  return load_u16_if_present(dir_ / "gt" / "depth" / (std::to_string(frames_.at(i).t) + ".png"), calib_.image_size());
+  return load_u16_if_present(dir_ / "gt" / "depth" / (std::to_string(frames_.at(i).t) + ".png"),
+                             calib_.image_size());
 }
 
 Result<cv::Mat> RecordingReader::load_gt_disparity(std::size_t i) const {

@@ -29,21 +29,24 @@ Result<std::vector<CsvRow>> read_csv(const std::filesystem::path& file, std::siz
   constexpr std::size_t kMaxLine = 4096;  // a peer-controlled input gets a limit
   while (std::getline(in, line)) {
     ++number;
-    if (line.size() > kMaxLine) return make_error(ErrorCode::kInvalidInput, at(file, number, "line too long"));
+    if (line.size() > kMaxLine)
+      return make_error(ErrorCode::kInvalidInput, at(file, number, "line too long"));
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     CsvRow row{number, {}};
     std::size_t start = 0;
     while (true) {
       const auto comma = t.find(',', start);
-      row.fields.push_back(trim(std::string_view(t).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+      row.fields.push_back(trim(
+          std::string_view(t).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
     if (row.fields.size() != columns) {
       return make_error(ErrorCode::kInvalidInput,
-                        at(file, number, "malformed row: expected " + std::to_string(columns) +
-                                             " comma-separated fields, got " + std::to_string(row.fields.size())));
+                        at(file, number,
+                           "malformed row: expected " + std::to_string(columns) +
+                               " comma-separated fields, got " + std::to_string(row.fields.size())));
     }
     rows.push_back(std::move(row));
   }
@@ -56,8 +59,9 @@ Result<TimestampNs> parse_timestamp(const std::string& field, const std::filesys
   const auto* end = field.data() + field.size();
   const auto [ptr, ec] = std::from_chars(field.data(), end, t);
   if (ec != std::errc() || ptr != end || field.empty() || t < 0) {
-    return make_error(ErrorCode::kInvalidInput,
-                      at(file, line, "malformed row: timestamp '" + field + "' is not a non-negative integer (ns)"));
+    return make_error(
+        ErrorCode::kInvalidInput,
+        at(file, line, "malformed row: timestamp '" + field + "' is not a non-negative integer (ns)"));
   }
   return t;
 }
@@ -67,7 +71,8 @@ Result<double> parse_double(const std::string& field, const std::filesystem::pat
   const auto* end = field.data() + field.size();
   const auto [ptr, ec] = std::from_chars(field.data(), end, v);
   if (ec != std::errc() || ptr != end || field.empty() || !std::isfinite(v)) {
-    return make_error(ErrorCode::kInvalidInput, at(file, line, "malformed row: '" + field + "' is not a finite number"));
+    return make_error(ErrorCode::kInvalidInput,
+                      at(file, line, "malformed row: '" + field + "' is not a finite number"));
   }
   return v;
 }
@@ -77,8 +82,9 @@ Status check_increasing(TimestampNs previous, TimestampNs t, const std::filesyst
     return make_error(ErrorCode::kInvalidInput, at(file, line, "duplicate timestamp " + std::to_string(t)));
   }
   if (t < previous) {
-    return make_error(ErrorCode::kInvalidInput,
-                      at(file, line, "unsorted timestamps: " + std::to_string(t) + " after " + std::to_string(previous)));
+    return make_error(
+        ErrorCode::kInvalidInput,
+        at(file, line, "unsorted timestamps: " + std::to_string(t) + " after " + std::to_string(previous)));
   }
   return {};
 }

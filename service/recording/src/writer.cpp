@@ -1,7 +1,7 @@
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
-#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -96,11 +96,13 @@ Result<RecordingWriter> RecordingWriter::create(const fs::path& dir, const Stere
 Status RecordingWriter::add_frame(TimestampNs t, const cv::Mat& left, const cv::Mat& right) {
   Impl& m = *impl_;
   if (auto s = m.check_open(); !s) return s;
-  if (t <= m.last_frame) return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": frame timestamps must increase");
+  if (t <= m.last_frame)
+    return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": frame timestamps must increase");
   for (const cv::Mat* img : {&left, &right}) {
     if (img->size() != m.calib.image_size() || img->depth() != CV_8U ||
         (img->channels() != 1 && img->channels() != 3)) {
-      return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": frame must be 8-bit grey or BGR at the calibrated size");
+      return make_error(ErrorCode::kInvalidInput,
+                        m.dir.string() + ": frame must be 8-bit grey or BGR at the calibrated size");
     }
   }
   const std::string name = std::to_string(t) + ".png";
@@ -118,7 +120,8 @@ Status RecordingWriter::add_frame(TimestampNs t, const cv::Mat& left, const cv::
 Status RecordingWriter::add_imu(const ImuSample& s) {
   Impl& m = *impl_;
   if (auto st = m.check_open(); !st) return st;
-  if (s.t <= m.last_imu) return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": IMU timestamps must increase");
+  if (s.t <= m.last_imu)
+    return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": IMU timestamps must increase");
   const fs::path file = m.dir / "imu0" / "data.csv";
   if (auto st = m.open_index(m.imu, file, kImuHeader); !st) return st;
   m.imu << s.t << std::setprecision(17);
@@ -132,7 +135,8 @@ Status RecordingWriter::add_imu(const ImuSample& s) {
 Status RecordingWriter::add_gt_pose(const PoseSample& p) {
   Impl& m = *impl_;
   if (auto st = m.check_open(); !st) return st;
-  if (p.t <= m.last_pose) return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": pose timestamps must increase");
+  if (p.t <= m.last_pose)
+    return make_error(ErrorCode::kInvalidInput, m.dir.string() + ": pose timestamps must increase");
   const fs::path file = m.dir / "gt" / "poses.csv";
   if (auto st = m.open_index(m.poses, file, kPoseHeader); !st) return st;
   m.poses << p.t << std::setprecision(17);
@@ -145,7 +149,8 @@ Status RecordingWriter::add_gt_pose(const PoseSample& p) {
 
 static Status write_gt_u16(const fs::path& dir, TimestampNs t, const cv::Mat& img, const cv::Size& size) {
   if (img.type() != CV_16UC1 || img.size() != size) {
-    return make_error(ErrorCode::kInvalidInput, dir.string() + ": ground truth must be uint16 at the calibrated size");
+    return make_error(ErrorCode::kInvalidInput,
+                      dir.string() + ": ground truth must be uint16 at the calibrated size");
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -189,7 +194,11 @@ Status RecordingWriter::close() {
   return result;
 }
 
-std::size_t RecordingWriter::frame_count() const { return impl_->frames; }
-const fs::path& RecordingWriter::dir() const { return impl_->dir; }
+std::size_t RecordingWriter::frame_count() const {
+  return impl_->frames;
+}
+const fs::path& RecordingWriter::dir() const {
+  return impl_->dir;
+}
 
 }  // namespace sov::recording

@@ -24,12 +24,16 @@ std::optional<ObjectClass> object_class_from_string(std::string_view s) {
   return std::nullopt;
 }
 
-double azimuth_deg_of(double x, double z) { return std::atan2(x, z) * 180.0 / std::numbers::pi; }
+double azimuth_deg_of(double x, double z) {
+  return std::atan2(x, z) * 180.0 / std::numbers::pi;
+}
 
 namespace {
 
 // Fixed precision keeps the log compact and diffable: millimetres and hundredths of a degree.
-double round_to(double v, double step) { return std::round(v / step) * step; }
+double round_to(double v, double step) {
+  return std::round(v / step) * step;
+}
 
 json vec(const double* v, int n, double step) {
   json a = json::array();
@@ -80,10 +84,12 @@ namespace {
 
 Status read_array(const json& j, const char* key, double* out, std::size_t n) {
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != n) {
-    return make_error(ErrorCode::kInvalidInput, std::string("field '") + key + "' must be an array of " + std::to_string(n) + " numbers");
+    return make_error(ErrorCode::kInvalidInput, std::string("field '") + key + "' must be an array of " +
+                                                    std::to_string(n) + " numbers");
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!j[key][i].is_number()) return make_error(ErrorCode::kInvalidInput, std::string("field '") + key + "' must hold numbers");
+    if (!j[key][i].is_number())
+      return make_error(ErrorCode::kInvalidInput, std::string("field '") + key + "' must hold numbers");
     out[i] = j[key][i].get<double>();
   }
   return {};
@@ -102,7 +108,8 @@ Result<SceneFrame> parse_scene_frame(std::string_view line) {
   json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) return make_error(ErrorCode::kInvalidInput, "not a JSON object");
   SceneFrame f;
-  if (!j.contains("t") || !j["t"].is_number_integer()) return make_error(ErrorCode::kInvalidInput, "field 't' must be an integer (ns)");
+  if (!j.contains("t") || !j["t"].is_number_integer())
+    return make_error(ErrorCode::kInvalidInput, "field 't' must be an integer (ns)");
   f.t = j["t"].get<TimestampNs>();
   if (j.contains("frame") && j["frame"].is_number_integer()) f.frame = j["frame"].get<std::int64_t>();
   if (j.contains("ground") && !j["ground"].is_null()) {
@@ -117,7 +124,8 @@ Result<SceneFrame> parse_scene_frame(std::string_view line) {
     f.ground = g;
   }
   if (j.contains("objects")) {
-    if (!j["objects"].is_array()) return make_error(ErrorCode::kInvalidInput, "field 'objects' must be an array");
+    if (!j["objects"].is_array())
+      return make_error(ErrorCode::kInvalidInput, "field 'objects' must be an array");
     for (const json& o : j["objects"]) {
       SceneObject obj;
       if (!o.is_object() || !o.contains("id") || !o["id"].is_number_integer()) {
@@ -127,7 +135,8 @@ Result<SceneFrame> parse_scene_frame(std::string_view line) {
       const auto cls = o.contains("class") && o["class"].is_string()
                            ? object_class_from_string(o["class"].get<std::string>())
                            : std::nullopt;
-      if (!cls) return make_error(ErrorCode::kInvalidInput, "object 'class' must be obstacle, wall or negative");
+      if (!cls)
+        return make_error(ErrorCode::kInvalidInput, "object 'class' must be obstacle, wall or negative");
       obj.object_class = *cls;
       obj.dynamic = o.value("dynamic", false);
       obj.head_height = o.value("head_height", false);

@@ -17,6 +17,8 @@ constexpr std::string_view to_string(Health h) {
 }
 
 /// The worse of two health values.
-constexpr Health worst(Health a, Health b) { return static_cast<int>(a) > static_cast<int>(b) ? a : b; }
+constexpr Health worst(Health a, Health b) {
+  return static_cast<int>(a) > static_cast<int>(b) ? a : b;
+}
 
 }  // namespace sov

@@ -85,8 +85,7 @@ class RecordingReader {
 class RecordingWriter {
  public:
   /// Creates DIR (it must be absent or empty) with calib.yaml and the camera folders.
-  static Result<RecordingWriter> create(const std::filesystem::path& dir,
-                                        const StereoCalibration& calib);
+  static Result<RecordingWriter> create(const std::filesystem::path& dir, const StereoCalibration& calib);
 
   RecordingWriter(RecordingWriter&&) noexcept;
   RecordingWriter& operator=(RecordingWriter&&) noexcept;
