@@ -1,2 +1,4 @@
+add_subdirectory(eval)
+add_subdirectory(datasets)
 add_subdirectory(sim)
 add_subdirectory(tools)

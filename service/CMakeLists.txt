@@ -1,3 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(recording)
 add_subdirectory(scene)
+add_subdirectory(pipeline)
+add_subdirectory(replay)
+add_subdirectory(daemon)

@@ -1,1 +1,6 @@
-# dataset import and evaluation tools
+sov_add_executable(sov-dataset
+  SOURCES sov_dataset_main.cpp
+  DEPS sov_datasets sov_common)
+sov_add_executable(sov-eval-disparity
+  SOURCES sov_eval_disparity_main.cpp
+  DEPS sov_eval sov_recording sov_common OpenCV::imgcodecs)

@@ -1,2 +1,2 @@
 sov_add_component(sov_common
-  SOURCES src/atomic_file.cpp)
+  SOURCES src/atomic_file.cpp src/cli.cpp)

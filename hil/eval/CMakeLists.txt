@@ -1,0 +1,3 @@
+sov_add_component(sov_eval
+  SOURCES src/disparity_metrics.cpp
+  PUBLIC_DEPS OpenCV::core)

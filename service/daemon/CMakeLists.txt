@@ -1,0 +1,3 @@
+sov_add_executable(sovd
+  SOURCES src/main.cpp src/replay_command.cpp
+  DEPS sov_replay sov_common)

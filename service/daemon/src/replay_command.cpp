@@ -1,0 +1,66 @@
+#include "replay_command.h"
+
+#include <cstdio>
+#include <iostream>
+
+#include "sov/common/cli.h"
+#include "sov/replay/replay.h"
+
+namespace sov::daemon {
+
+int replay_command(int argc, const char* const* argv) {
+  cli::Parser p(
+      "sovd replay", "REC [options]",
+      "Runs the pipeline on every frame of the recording REC (FORMATS.md) as fast as it can go and\n"
+      "writes the outputs asked for. A bad recording: a message naming the file and line, exit 2.");
+  p.set_positionals("REC (a recording folder)", 1, 1);
+  p.add_option("--scene-log", "FILE", "scene log, JSON Lines, one line a frame");
+  p.add_option("--disparity-dir", "DIR", "one uint16 PNG a frame, disparity * 256 (KITTI convention)");
+  p.add_option("--fused-depth-dir", "DIR", "fused depth maps (not in this build yet)");
+  p.add_option("--trajectory", "FILE", "TUM trajectory (not in this build yet)");
+  p.add_option("--audio-wav", "FILE", "rendered audio (not in this build yet)");
+  p.add_option("--belt-log", "FILE", "belt frames sent (not in this build yet)");
+  p.add_option("--max-frames", "N", "stop after N frames");
+  p.add_option("--config", "FILE", "configuration file (not in this build yet)");
+  if (auto s = p.parse(argc, argv, 2); !s) {
+    std::cerr << s.error().message << "\n";
+    return cli::kUsageExit;
+  }
+  if (p.help_requested()) {
+    std::cout << p.help();
+    return 0;
+  }
+  for (const char* later : {"--fused-depth-dir", "--trajectory", "--audio-wav", "--belt-log", "--config"}) {
+    if (p.has(later)) {
+      std::cerr << "sovd replay: " << later << " is not available in this build yet\n";
+      return cli::kUsageExit;
+    }
+  }
+  replay::ReplayOptions options;
+  options.recording = p.positionals()[0];
+  if (auto v = p.value("--scene-log")) options.scene_log = *v;
+  if (auto v = p.value("--disparity-dir")) options.disparity_dir = *v;
+  auto max_frames = p.int_value("--max-frames", 0, INT64_MAX);
+  if (!max_frames) {
+    std::cerr << max_frames.error().message << "\n";
+    return cli::kUsageExit;
+  }
+  if (*max_frames) options.max_frames = **max_frames;
+
+  auto summary = replay::run_replay(options);
+  if (!summary) {
+    std::cerr << "sovd replay: " << summary.error().message << "\n";
+    const ErrorCode c = summary.error().code;
+    return (c == ErrorCode::kInvalidInput || c == ErrorCode::kNotFound) ? cli::kUsageExit : 1;
+  }
+  std::fprintf(stderr, "sovd replay: %zu frames in %.2f s (%.2f fps), %zu not ok\n", summary->frames,
+               summary->wall_s, summary->fps, summary->frames_not_ok);
+  for (const auto& s : summary->stages) {
+    std::fprintf(stderr, "  %-12s median %7.2f ms  p95 %7.2f ms  overruns %llu  failures %llu\n",
+                 s.name.c_str(), s.median_ms, s.p95_ms, static_cast<unsigned long long>(s.overruns),
+                 static_cast<unsigned long long>(s.failures));
+  }
+  return 0;
+}
+
+}  // namespace sov::daemon

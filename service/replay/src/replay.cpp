@@ -1,0 +1,47 @@
+#include "sov/replay/replay.h"
+
+#include <chrono>
+
+#include "replay_outputs.h"
+#include "sov/recording/recording.h"
+
+namespace sov::replay {
+
+Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserver& observer) {
+  auto reader = recording::RecordingReader::open(options.recording);
+  if (!reader) return reader.error();
+
+  ReplayOutputs outputs(options.scene_log, options.disparity_dir);
+  if (auto s = outputs.open(); !s) return s.error();
+
+  pipeline::Pipeline pipe(reader->calibration(), options.config);
+  ReplaySummary summary;
+  const std::size_t n =
+      options.max_frames < 0
+          ? reader->frame_count()
+          : std::min<std::size_t>(reader->frame_count(), static_cast<std::size_t>(options.max_frames));
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    auto images = reader->load_frame(i);
+    if (!images) return images.error();
+    pipeline::StereoFrame frame{images->t, static_cast<std::int64_t>(i), std::move(images->left),
+                                std::move(images->right)};
+    pipeline::PipelineOutput out = pipe.process(frame);
+    if (out.scene.health != Health::kOk) ++summary.frames_not_ok;
+    if (auto s = outputs.add_scene(out.scene); !s) return s.error();
+    if (auto s = outputs.add_disparity(frame.t, out.disparity.disparity); !s) return s.error();
+    if (observer) observer(frame, out);
+    ++summary.frames;
+  }
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.fps = summary.wall_s > 0 ? static_cast<double>(summary.frames) / summary.wall_s : 0.0;
+  for (const pipeline::StageBase* stage : pipe.stages()) {
+    summary.stages.push_back({stage->name(), stage->stats().percentile_ms(50),
+                              stage->stats().percentile_ms(95), stage->stats().overruns(),
+                              stage->stats().failures()});
+  }
+  if (auto s = outputs.commit(); !s) return s.error();
+  return summary;
+}
+
+}  // namespace sov::replay
