@@ -12,6 +12,24 @@ std::string where_key(const std::filesystem::path& file, const std::string& key)
   return file.string() + ": key '" + key + "'";
 }
 
+/// OpenCV's parser reports "... in function '<file>(<line>): <what>'"; keep "<file>:<line>: <what>".
+std::string parse_error_message(const std::filesystem::path& file, const cv::Exception& e) {
+  const std::string& m = e.msg;
+  const auto open = m.find("in function '");
+  const auto close = m.rfind('\'');
+  if (open != std::string::npos && close != std::string::npos && close > open + 13) {
+    std::string inner = m.substr(open + 13, close - open - 13);
+    const auto paren = inner.find('(');
+    const auto colon = inner.find("): ");
+    if (paren != std::string::npos && colon != std::string::npos && colon > paren) {
+      return file.string() + ":" + inner.substr(paren + 1, colon - paren - 1) + ": " +
+             inner.substr(colon + 3);
+    }
+    return file.string() + ": " + inner;
+  }
+  return file.string() + ": " + e.err;
+}
+
 Result<cv::Mat> read_matrix(const cv::FileStorage& fs, const std::filesystem::path& file,
                             const std::string& key, bool required) {
   cv::FileNode node = fs[key];
@@ -131,8 +149,7 @@ Result<StereoCalibration> read_calibration(const std::filesystem::path& file) {
       return make_error(ErrorCode::kInvalidInput, file.string() + ": cannot be parsed as OpenCV YAML");
     }
   } catch (const cv::Exception& e) {
-    // OpenCV's parser message carries the line ("... (line N)").
-    return make_error(ErrorCode::kInvalidInput, file.string() + ": " + e.err);
+    return make_error(ErrorCode::kInvalidInput, parse_error_message(file, e));
   }
   StereoCalibration c;
   auto w = read_int(fs, file, "image_width");
