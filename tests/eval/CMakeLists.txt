@@ -1,0 +1,1 @@
+sov_add_test(disparity_metrics_test SOURCES disparity_metrics_test.cpp DEPS sov_eval)

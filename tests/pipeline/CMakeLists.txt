@@ -1,0 +1,2 @@
+sov_add_test(pipeline_test SOURCES pipeline_test.cpp DEPS sov_pipeline OpenCV::imgproc)
+target_include_directories(pipeline_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)

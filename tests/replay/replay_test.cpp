@@ -1,0 +1,265 @@
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sov/datasets/import.h"
+#include "sov/eval/disparity_metrics.h"
+#include "sov/replay/replay.h"
+#include "sov/scene/scene_frame.h"
+#include "test_support.h"
+
+namespace sov::replay {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+using ::testing::HasSubstr;
+
+std::string sovd() {
+  return (test::bin_dir() / "sovd").string();
+}
+
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::size_t files_in(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return 0;
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
+  TempDir tmp;
+  test::write_small_recording(tmp / "rec", 3, 96, 64);
+  const auto r =
+      test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
+                            (tmp / "scene.jsonl").string() + " --disparity-dir " + (tmp / "disp").string(),
+                        tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(tmp / "scene.jsonl");
+  ASSERT_EQ(lines.size(), 3u);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    auto f = scene::parse_scene_frame(lines[i]);
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    EXPECT_EQ(f->frame, static_cast<std::int64_t>(i));
+    EXPECT_EQ(f->t, 1'000'000'000LL + static_cast<std::int64_t>(i) * 66'666'667LL);
+    ASSERT_EQ(f->stages_ms.size(), 2u);
+    EXPECT_EQ(f->stages_ms[1].first, "disparity");
+    EXPECT_GT(f->stages_ms[1].second, 0.0);
+    const cv::Mat d =
+        cv::imread((tmp / "disp" / (std::to_string(f->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(d.type(), CV_16UC1);
+    EXPECT_EQ(d.size(), cv::Size(96, 64));
+    // The right image is the left shifted by 4 px: the matched disparity is 4 (stored * 256).
+    cv::Mat valid = d > 0;
+    ASSERT_GT(cv::countNonZero(valid), 0);
+    EXPECT_NEAR(cv::mean(d, valid)[0] / 256.0, 4.0, 0.25);
+  }
+  EXPECT_FALSE(fs::exists(tmp / "scene.jsonl.partial")) << "no temporary file is left behind";
+}
+
+TEST(SovdReplay, MaxFramesStopsEarly) {
+  TempDir tmp;
+  test::write_small_recording(tmp / "rec", 3);
+  const auto r = test::run_command(sovd() + " replay " + (tmp / "rec").string() +
+                                       " --max-frames 2 --scene-log " + (tmp / "s.jsonl").string(),
+                                   tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines_of(tmp / "s.jsonl").size(), 2u);
+}
+
+TEST(SovdReplay, UsageErrorsExitTwoAndHelpExitsZero) {
+  TempDir tmp;
+  EXPECT_EQ(test::run_command(sovd() + " replay", tmp.path()).exit_code, 2);
+  EXPECT_EQ(test::run_command(sovd() + " replay x --no-such-flag", tmp.path()).exit_code, 2);
+  EXPECT_EQ(test::run_command(sovd() + " replay x --max-frames many", tmp.path()).exit_code, 2);
+  EXPECT_EQ(test::run_command(sovd() + " frobnicate", tmp.path()).exit_code, 2);
+  const auto help = test::run_command(sovd() + " replay --help", tmp.path());
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("--disparity-dir"));
+}
+
+/// Each kind of bad recording: exit 2, a message naming the file, and no output left behind.
+struct BadRecording {
+  const char* name;
+  void (*spoil)(const fs::path& rec);
+  const char* file_in_message;  // relative to the recording
+};
+
+void PrintTo(const BadRecording& b, std::ostream* os) {
+  *os << b.name;
+}
+
+void write(const fs::path& f, const std::string& s) {
+  test::write_text(f, s);
+}
+std::string first_image(const fs::path& rec, const char* cam) {
+  auto lines = lines_of(rec / cam / "data.csv");
+  return lines[1].substr(lines[1].find(',') + 1);
+}
+
+const BadRecording kBad[] = {
+    {"missing_image", [](const fs::path& r) { fs::remove(r / "cam0" / "data" / first_image(r, "cam0")); },
+     "cam0/data/"},
+    {"unreadable_image",
+     [](const fs::path& r) { write(r / "cam1" / "data" / first_image(r, "cam1"), "garbage"); }, "cam1/data/"},
+    {"truncated_png",
+     [](const fs::path& r) {
+       const fs::path f = r / "cam0" / "data" / first_image(r, "cam0");
+       const std::string bytes = test::read_text(f);
+       write(f, bytes.substr(0, bytes.size() - 20));
+     },
+     "cam0/data/"},
+    {"timestamp_mismatch",
+     [](const fs::path& r) {
+       auto lines = lines_of(r / "cam1" / "data.csv");
+       const std::string name = lines[2].substr(lines[2].find(',') + 1);
+       lines[2] = "1066666668," + name;
+       std::string text;
+       for (auto& l : lines) text += l + "\n";
+       write(r / "cam1" / "data.csv", text);
+     },
+     "cam1/data.csv:3"},
+    {"unsorted",
+     [](const fs::path& r) {
+       auto lines = lines_of(r / "cam0" / "data.csv");
+       std::swap(lines[1], lines[2]);
+       std::string text;
+       for (auto& l : lines) text += l + "\n";
+       write(r / "cam0" / "data.csv", text);
+     },
+     "cam0/data.csv:3"},
+    {"duplicate",
+     [](const fs::path& r) {
+       auto lines = lines_of(r / "cam0" / "data.csv");
+       lines[2] = lines[1];
+       std::string text;
+       for (auto& l : lines) text += l + "\n";
+       write(r / "cam0" / "data.csv", text);
+     },
+     "cam0/data.csv:3"},
+    {"malformed_row",
+     [](const fs::path& r) { std::ofstream(r / "cam0" / "data.csv", std::ios::app) << "12;oops\n"; },
+     "cam0/data.csv:5"},
+    {"bad_calib", [](const fs::path& r) { write(r / "calib.yaml", "%YAML:1.0\n---\nimage_width: [\n"); },
+     "calib.yaml"},
+    {"incomplete_calib",
+     [](const fs::path& r) {
+       std::string t = test::read_text(r / "calib.yaml");
+       write(r / "calib.yaml", t.substr(0, t.find("R:")));
+     },
+     "calib.yaml"},
+};
+
+class SovdReplayBadRecording : public ::testing::TestWithParam<BadRecording> {};
+
+TEST_P(SovdReplayBadRecording, ExitsTwoNamingTheFileAndLeavesNoOutput) {
+  TempDir tmp;
+  const fs::path rec = tmp / "rec";
+  test::write_small_recording(rec, 3);
+  GetParam().spoil(rec);
+  const auto r =
+      test::run_command(sovd() + " replay " + rec.string() + " --scene-log " +
+                            (tmp / "scene.jsonl").string() + " --disparity-dir " + (tmp / "disp").string(),
+                        tmp.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr((rec / GetParam().file_in_message).string()));
+  EXPECT_FALSE(fs::exists(tmp / "scene.jsonl"));
+  EXPECT_EQ(files_in(tmp / "disp"), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, SovdReplayBadRecording, ::testing::ValuesIn(kBad),
+                         [](const auto& p) { return std::string(p.param.name); });
+
+TEST(SovdReplay, AFrameThatFailsToDecodeMidwayRemovesWhatWasWritten) {
+  TempDir tmp;
+  const fs::path rec = tmp / "rec";
+  test::write_small_recording(rec, 3);
+  auto lines = lines_of(rec / "cam0" / "data.csv");
+  const fs::path third = rec / "cam0" / "data" / lines[3].substr(lines[3].find(',') + 1);
+  std::string bytes = test::read_text(third);
+  for (std::size_t i = 40; i + 12 < bytes.size(); ++i) bytes[i] = 'Z';  // structure intact, data garbage
+  test::write_text(third, bytes);
+  const auto r =
+      test::run_command(sovd() + " replay " + rec.string() + " --scene-log " +
+                            (tmp / "scene.jsonl").string() + " --disparity-dir " + (tmp / "disp").string(),
+                        tmp.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(third.string()));
+  EXPECT_FALSE(fs::exists(tmp / "scene.jsonl"));
+  EXPECT_EQ(files_in(tmp / "disp"), 0u) << "maps of the frames before the bad one are removed too";
+}
+
+/// The acceptance figure: SGBM on real KITTI 2015 frames, D1-all after background
+/// interpolation at most 12 % (OpenCV's SGBM scores 10.9 % on the benchmark).
+TEST(SovdReplayKitti, D1AllOfEachKittiFrameWithGroundTruth) {
+  const fs::path data = test::shared_data_dir();
+  if (!fs::is_directory(data / "kitti2015"))
+    GTEST_SKIP() << "no " << data << "/kitti2015: real-data check skipped";
+  TempDir tmp;
+  for (auto [kind, folder] : {std::pair{datasets::Kind::kKitti2015, "kitti2015"},
+                              std::pair{datasets::Kind::kKitti2012, "kitti2012"}}) {
+    for (const std::string& id : datasets::kitti_frames_with_gt(data / folder, kind)) {
+      const fs::path rec = tmp / (std::string(folder) + id);
+      ASSERT_TRUE(datasets::import_dataset({kind, data / folder, id, rec, -1}).ok());
+      ReplayOptions opt;
+      opt.recording = rec;
+      opt.disparity_dir = tmp / (std::string(folder) + id + ".disp");
+      cv::Mat estimate;
+      auto summary = run_replay(opt, [&](const pipeline::StereoFrame&, const pipeline::PipelineOutput& out) {
+        estimate = out.disparity.disparity.clone();
+      });
+      ASSERT_TRUE(summary.ok()) << summary.error().message;
+      const cv::Mat gt = cv::imread((rec / "gt" / "disparity" / "0.png").string(), cv::IMREAD_UNCHANGED);
+      // Score what was written (the uint16 PNG), as the benchmark does.
+      const cv::Mat written = cv::imread((*opt.disparity_dir / "0.png").string(), cv::IMREAD_UNCHANGED);
+      ASSERT_FALSE(written.empty());
+      const auto score =
+          eval::score_disparity(eval::decode_disparity_u16(gt), eval::decode_disparity_u16(written));
+      std::printf("%s %s: D1-all %.2f %%, density %.1f %%\n", folder, id.c_str(), 100 * score.d1(),
+                  100 * score.density());
+      EXPECT_LE(score.d1(), 0.12) << folder << " " << id;
+    }
+  }
+}
+
+TEST(SovDataset, ConvertsEveryMiddleburyScene) {
+  const fs::path data = test::shared_data_dir() / "middlebury";
+  if (!fs::is_directory(data)) GTEST_SKIP() << "no " << data << ": skipped";
+  TempDir tmp;
+  for (const char* scene : {"cones", "tsukuba", "Motorcycle_2014Q"}) {
+    const fs::path rec = tmp / scene;
+    auto s = datasets::import_dataset({datasets::Kind::kMiddlebury, data / scene, "", rec, -1});
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    auto reader = recording::RecordingReader::open(rec);
+    ASSERT_TRUE(reader.ok()) << reader.error().message;
+    auto gt = reader->load_gt_disparity(0);
+    ASSERT_TRUE(gt.ok());
+    ASSERT_FALSE(gt->empty());
+    double max_disp = 0;
+    cv::minMaxLoc(eval::decode_disparity_u16(*gt), nullptr, &max_disp);
+    // README ranges: cones up to 55 px, tsukuba 15, Motorcycle 63.
+    EXPECT_GT(max_disp, 10.0) << scene;
+    EXPECT_LT(max_disp, 80.0) << scene;
+  }
+}
+
+TEST(SovDataset, ConvertsTheKittiOdometryClipWithPoses) {
+  const fs::path data = test::shared_data_dir() / "sequence_kitti_odometry_06";
+  if (!fs::is_directory(data)) GTEST_SKIP() << "no " << data << ": skipped";
+  TempDir tmp;
+  ASSERT_TRUE(datasets::import_dataset({datasets::Kind::kKittiOdometry, data, "", tmp / "odo", 5}).ok());
+  auto reader = recording::RecordingReader::open(tmp / "odo");
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  EXPECT_EQ(reader->frame_count(), 5u);
+  ASSERT_EQ(reader->gt_poses().size(), 5u);
+  EXPECT_NEAR(reader->calibration().baseline_m(), 0.5372, 1e-3);
+  EXPECT_GT(reader->gt_poses()[4].p[2], 2.0) << "the car drives forward about 1.2 m a frame";
+}
+
+}  // namespace
+}  // namespace sov::replay
