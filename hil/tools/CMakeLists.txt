@@ -4,3 +4,6 @@ sov_add_executable(sov-dataset
 sov_add_executable(sov-eval-disparity
   SOURCES sov_eval_disparity_main.cpp
   DEPS sov_eval sov_recording sov_common OpenCV::imgcodecs)
+sov_add_executable(sov-view
+  SOURCES sov_view_main.cpp
+  DEPS sov_recording sov_scene sov_common OpenCV::imgcodecs OpenCV::imgproc)
