@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The main job on the embedded default input: simulates the default street scenario, replays it
+# through the pipeline and draws what it found. Usage: scripts/demo.sh [OUT_DIR]  (default out/demo)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+out=${1:-out/demo}
+scripts/setup.sh
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)" --target sovd sov-sim sov-view
+bin=build/release/bin
+rm -rf "$out"
+mkdir -p "$out"
+"$bin/sov-sim" --scenario street --seed 1 --frames 30 --out "$out/recording"
+"$bin/sovd" replay "$out/recording" --scene-log "$out/scene.jsonl" --disparity-dir "$out/disparity"
+"$bin/sov-view" "$out/recording" --scene-log "$out/scene.jsonl" --disparity-dir "$out/disparity" \
+  --out "$out/view" >/dev/null
+cat <<MSG
+
+demo: done. In $out:
+  recording/         the simulated street (a FORMATS.md recording, ground truth in gt/)
+  scene.jsonl        the scene log, one line a frame
+  disparity/         one disparity map a frame (uint16 PNG, disparity * 256)
+  view/<t>.png       one picture a frame: the left image with detections above the disparity map
+  view/overview.png  six frames on one sheet
+MSG
