@@ -16,6 +16,14 @@ std::size_t StreamParser::push(std::span<const std::uint8_t> data) {
 }
 
 bool StreamParser::next(std::span<const std::uint8_t>& frame) {
+  return scan(frame, false);
+}
+
+bool StreamParser::flush(std::span<const std::uint8_t>& frame) {
+  return scan(frame, true);
+}
+
+bool StreamParser::scan(std::span<const std::uint8_t>& frame, bool idle) {
   drop(consumed_);
   consumed_ = 0;
   for (;;) {
@@ -32,10 +40,11 @@ bool StreamParser::next(std::span<const std::uint8_t>& frame) {
       ++stats_.frames;
       return true;
     }
-    if (r.error == Error::kTruncated) {
-      if (head_ == tail_) head_ = tail_ = 0;
+    if (head_ == tail_) {
+      head_ = tail_ = 0;
       return false;
     }
+    if (r.error == Error::kTruncated && !idle) return false;
     if (r.error == Error::kBadCrc) ++stats_.crc_errors;
     if (r.error == Error::kBadLength) ++stats_.length_errors;
     // Not a frame after all: slide one byte and hunt again.

@@ -26,11 +26,16 @@ class StreamParser {
   std::size_t push(std::span<const std::uint8_t> data);
   /// \brief Extracts the next CRC-valid frame; `frame` stays valid until the next push() or next().
   bool next(std::span<const std::uint8_t>& frame);
+  /// \brief Like next(), for when the link has gone idle (no byte for longer than a frame takes): an
+  /// incomplete candidate cannot complete any more, so it is skipped instead of waited for. This bounds
+  /// the delay a corrupted length field causes. When it returns false the buffer is empty.
+  bool flush(std::span<const std::uint8_t>& frame);
   /// \brief Drops everything buffered (e.g. after a link reset).
   void reset();
   [[nodiscard]] const StreamStats& stats() const { return stats_; }
 
  private:
+  bool scan(std::span<const std::uint8_t>& frame, bool idle);
   void compact();
   void drop(std::size_t n);
   std::uint8_t buf_[kMaxFrameSize];
