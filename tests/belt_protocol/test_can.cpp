@@ -86,6 +86,31 @@ TEST(BeltCan, FullSceneSegmentCounts) {
   }
 }
 
+// Worst-case classic CAN frame length, 11-bit id, n data bytes, incl. stuffing and IFS (Davis et al.).
+constexpr std::size_t can_bits(std::size_t n) {
+  return 8 * n + 47 + (34 + 8 * n - 1) / 4;
+}
+
+std::size_t bus_bits(const Bytes& frame) {
+  std::size_t bits = 0;
+  for (const Bytes& seg : segment(frame, kCanClassicMtu)) bits += can_bits(seg.size());
+  return bits;
+}
+
+TEST(BeltCan, BandwidthBudgetOfTheSpec) {
+  std::mt19937 rng(11);
+  EXPECT_EQ(can_bits(8), 135u);
+  const std::size_t scene = bus_bits(test::encode_vec(1, test::random_scene(rng, kMaxObjects)));
+  const std::size_t heartbeat = bus_bits(test::heartbeat_frame(1));
+  const std::size_t status = bus_bits(test::encode_vec(1, BeltStatus{}));
+  EXPECT_EQ(scene, 10395u);
+  EXPECT_EQ(heartbeat, 365u);
+  EXPECT_EQ(status, 770u);
+  const std::size_t load = 15 * scene + 5 * heartbeat + 1 * status;  // bit/s
+  EXPECT_EQ(load, 158520u);
+  EXPECT_LE(load * 2, 500000u);  // at least 50 % headroom at 500 kbit/s
+}
+
 TEST(BeltCan, IndexWrapsAfter64Segments) {
   std::mt19937 rng(6);
   const Bytes f = test::encode_vec(1, test::random_scene(rng, kMaxObjects));
