@@ -1,0 +1,90 @@
+// sov-sim: writes a synthetic recording with ground truth (hil/sim/README.md).
+
+#include <charconv>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+#include "sov/sim/simulator.h"
+
+namespace {
+
+constexpr int kUsageError = 2;
+
+void print_help() {
+  std::printf(
+      "Usage: sov-sim --out REC [--scenario NAME] [--seed N] [--frames N] [--width W --height H]\n"
+      "       sov-sim --list | --help\n"
+      "Writes a synthetic rectified stereo recording (FORMATS.md) with IMU and ground truth in gt/.\n"
+      "  --scenario NAME  scene to simulate (default %s; --list names them)\n"
+      "  --seed N         non-negative integer; varies placement, sizes, motion phases, noise (default 1)\n"
+      "  --frames N       number of frames at 15 fps, 1..100000 (default 60)\n"
+      "  --out REC        recording folder to create; it must be absent or empty\n"
+      "  --width W        image width in pixels, 16..8192 (default 1280); focal length scales with it\n"
+      "  --height H       image height in pixels, 16..8192 (default 720)\n"
+      "  --threads N      render threads (default: all cores)\n"
+      "  --list           print the scenario names, one a line with a description\n"
+      "  --help           this text\n"
+      "Exit status: 0 written, 2 bad arguments, 1 failed while writing.\n",
+      std::string(sov::sim::kDefaultScenario).c_str());
+}
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "sov-sim: %s (sov-sim --help)\n", message.c_str());
+  return kUsageError;
+}
+
+template <typename T>
+bool parse_number(std::string_view s, T* out) {
+  if (s.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sov::sim::SimOptions o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      print_help();
+      return 0;
+    }
+    if (arg == "--list") {
+      for (const auto& s : sov::sim::list_scenarios()) {
+        std::printf("%-20s %s\n", std::string(s.name).c_str(), std::string(s.description).c_str());
+      }
+      return 0;
+    }
+    const bool takes_value = arg == "--scenario" || arg == "--seed" || arg == "--frames" || arg == "--out" ||
+                             arg == "--width" || arg == "--height" || arg == "--threads";
+    if (!takes_value) return usage_error("unknown argument '" + std::string(arg) + "'");
+    if (i + 1 >= argc) return usage_error(std::string(arg) + " needs a value");
+    const std::string_view value = argv[++i];
+    bool ok = true;
+    if (arg == "--scenario") {
+      o.scenario = value;
+    } else if (arg == "--out") {
+      o.out = std::string(value);
+      ok = !value.empty();
+    } else if (arg == "--seed") {
+      ok = parse_number(value, &o.seed);
+    } else if (arg == "--frames") {
+      ok = parse_number(value, &o.frames);
+    } else if (arg == "--width") {
+      ok = parse_number(value, &o.width);
+    } else if (arg == "--height") {
+      ok = parse_number(value, &o.height);
+    } else {
+      ok = parse_number(value, &o.threads) && o.threads >= 0;
+    }
+    if (!ok) return usage_error(std::string(arg) + ": invalid value '" + std::string(value) + "'");
+  }
+  if (auto s = sov::sim::validate_options(o); !s) return usage_error(s.error().message);
+  if (auto s = sov::sim::write_recording(o); !s) {
+    std::fprintf(stderr, "sov-sim: %s\n", s.error().message.c_str());
+    return 1;
+  }
+  return 0;
+}
