@@ -8,4 +8,4 @@ scripts/setup.sh
 jobs=$(nproc)
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$jobs"
-ctest --preset "$preset" -j "$jobs"
+ctest --preset "$preset" -j "$jobs" --no-tests=error
