@@ -7,3 +7,5 @@ sov_add_component(sov_sim
 
 sov_add_executable(sov-sim SOURCES src/sov_sim_main.cpp DEPS sov_sim)
 sov_add_executable(sov-sim-bench SOURCES src/sov_sim_bench.cpp DEPS sov_sim)
+# sqrt and friends inline without an errno check in the per-pixel loops (portable, no -ffast-math).
+target_compile_options(sov_sim PRIVATE -fno-math-errno)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -104,10 +105,12 @@ TEST(SimGroundTruth, WarpingCam1ByDisparityReproducesCam0) {
     ASSERT_GT(err.size(), static_cast<std::size_t>(W * H / 2));
     std::sort(err.begin(), err.end());
     const double median = err[err.size() / 2], p95 = err[err.size() * 95 / 100];
+    std::printf("frame %d: %zu pixels compared, median %.2f, p95 %.2f grey levels\n", k, err.size(), median,
+                p95);
     // Lambertian shading and world-anchored texture make the two views agree exactly but for: the
     // sensor noise (sigma 0.8 grey in each image, ~1.0 in the difference), rounding to 8 bits
     // (sigma 0.3 each) and bilinear interpolation of the right image, whose error is largest at
-    // the finest texture octave (faded in from 2 px wavelength). Expected: median ~0.8, p95 ~2.5;
+    // the finest texture octave (faded in from 3 px wavelength). Expected: median ~0.8, p95 ~2.5;
     // a wrong disparity (1 px) or view-dependent shading gives a median of several grey levels.
     EXPECT_LT(median, 1.5) << "frame " << k;
     EXPECT_LT(p95, 4.0) << "frame " << k;

@@ -169,7 +169,7 @@ cv::Mat depth_to_mm_u16(const cv::Mat& depth_m) {
     const float* z = depth_m.ptr<float>(v);
     auto* o = out.ptr<std::uint16_t>(v);
     for (int u = 0; u < depth_m.cols; ++u) {
-      const long mm = z[u] > 0 ? std::lround(z[u] * 1000.0) : 0;
+      const long mm = z[u] > 0 ? static_cast<long>(z[u] * 1000.0 + 0.5) : 0;
       o[u] = static_cast<std::uint16_t>(mm > 65535 ? 0 : mm);
     }
   }
@@ -183,7 +183,7 @@ cv::Mat depth_to_disparity_u16(const cv::Mat& depth_m, const CameraModel& camera
     const float* z = depth_m.ptr<float>(v);
     auto* o = out.ptr<std::uint16_t>(v);
     for (int u = 0; u < depth_m.cols; ++u) {
-      const long d = z[u] > 0 ? std::lround(fb256 / z[u]) : 0;
+      const long d = z[u] > 0 ? static_cast<long>(fb256 / z[u] + 0.5) : 0;
       o[u] = static_cast<std::uint16_t>(d > 65535 ? 0 : d);
     }
   }

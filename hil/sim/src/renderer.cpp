@@ -237,7 +237,7 @@ void render_pixel(const Context& c, int tile, int u, int v) {
     const float tri = static_cast<float>((h & 0xffffu) + (h >> 16)) * (1.0f / 65536.0f) - 1.0f;
     value += tri * static_cast<float>(c.options.noise_sigma_grey * 2.449489742783178);
   }
-  c.out->grey.ptr<std::uint8_t>()[idx] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+  c.out->grey.ptr<std::uint8_t>()[idx] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
   c.out->depth.ptr<float>()[idx] = depth;
   c.out->ids.ptr<std::int32_t>()[idx] = id;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Procedural, non-repetitive surface texture: hash-based value noise on 2-D coordinates taken from
 // the 3-D surface point, summed over octaves, each octave faded out before its wavelength drops
-// under 4 pixels of footprint (gone at 2), so it does not alias.
+// under 6 pixels of footprint (gone at 3), so it does not alias.
 
 #include <cstdint>
 
