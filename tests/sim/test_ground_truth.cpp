@@ -110,10 +110,10 @@ TEST(SimGroundTruth, WarpingCam1ByDisparityReproducesCam0) {
     // Lambertian shading and world-anchored texture make the two views agree exactly but for: the
     // sensor noise (sigma 0.8 grey in each image, ~1.0 in the difference), rounding to 8 bits
     // (sigma 0.3 each) and bilinear interpolation of the right image, whose error is largest at
-    // the finest texture octave (faded in from 3 px wavelength). Expected: median ~0.8, p95 ~2.5;
+    // the finest texture octave (faded in from 3 px wavelength). Expected: median ~0.8, p95 ~2.1
     // a wrong disparity (1 px) or view-dependent shading gives a median of several grey levels.
     EXPECT_LT(median, 1.5) << "frame " << k;
-    EXPECT_LT(p95, 4.0) << "frame " << k;
+    EXPECT_LT(p95, 3.0) << "frame " << k;
   }
 }
 
