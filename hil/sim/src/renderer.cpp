@@ -139,15 +139,16 @@ float sky_radiance(const Vector3d& d) {
   return static_cast<float>(0.78 + 0.17 * std::sqrt(elevation));
 }
 
-/// Texture coordinates: the two world axes across the surface's dominant normal direction.
+/// Texture coordinates: the two world axes across the surface's dominant normal direction, shifted
+/// by the third so that parallel faces at different levels (stair treads) differ.
 inline void surface_coords(const Vector3d& p, const Vector3d& n, double* s, double* t) {
   const Vector3d a = n.cwiseAbs();
   if (a.z() >= a.x() && a.z() >= a.y()) {
-    *s = p.x(), *t = p.y();
+    *s = p.x() + 0.61 * p.z(), *t = p.y() + 0.37 * p.z();
   } else if (a.x() >= a.y()) {
-    *s = p.y(), *t = p.z();
+    *s = p.y() + 0.53 * p.x(), *t = p.z() + 0.29 * p.x();
   } else {
-    *s = p.x(), *t = p.z();
+    *s = p.x() + 0.43 * p.y(), *t = p.z() + 0.59 * p.y();
   }
 }
 
