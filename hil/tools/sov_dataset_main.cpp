@@ -67,14 +67,7 @@ int main(int argc, char** argv) {
   p.add_option("--max-frames", "N", "KITTI odometry: the first N frames");
   p.add_option("--all", "DATA", "convert every known data set under DATA");
   p.add_option("--out", "PATH", "the recording (or, with --all, the folder of recordings) to create");
-  if (auto s = p.parse(argc, argv); !s) {
-    std::cerr << s.error().message << "\n";
-    return cli::kUsageExit;
-  }
-  if (p.help_requested()) {
-    std::cout << p.help();
-    return 0;
-  }
+  if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   if (!p.value("--out")) {
     std::cerr << "sov-dataset: --out is required\n";
     return cli::kUsageExit;

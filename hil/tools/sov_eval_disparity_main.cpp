@@ -20,14 +20,7 @@ int main(int argc, char** argv) {
       "against REC/gt/disparity: KITTI D1-all (error > 3 px and > 5 %) after the devkit's background\n"
       "interpolation, per frame and over all ground-truth pixels. Exit 2 on a bad input.");
   p.set_positionals("REC and DISPARITY_DIR", 2, 2);
-  if (auto s = p.parse(argc, argv); !s) {
-    std::cerr << s.error().message << "\n";
-    return cli::kUsageExit;
-  }
-  if (p.help_requested()) {
-    std::cout << p.help();
-    return 0;
-  }
+  if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   auto rec = recording::RecordingReader::open(p.positionals()[0]);
   if (!rec) {
     std::cerr << "sov-eval-disparity: " << rec.error().message << "\n";

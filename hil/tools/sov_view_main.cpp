@@ -19,7 +19,8 @@ using namespace sov;
 namespace {
 
 /// White text with a dark outline, readable on sky and on asphalt.
-void label(cv::Mat& img, const std::string& text, cv::Point at, double scale, cv::Scalar colour = {255, 255, 255}) {
+void label(cv::Mat& img, const std::string& text, cv::Point at, double scale,
+           cv::Scalar colour = {255, 255, 255}) {
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 4, cv::LINE_AA);
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
@@ -40,23 +41,29 @@ cv::Scalar class_colour(const scene::SceneObject& o) {
   return {0, 255, 0};
 }
 
-cv::Mat render(const cv::Mat& left_in, const cv::Mat& disparity_u16, const scene::SceneFrame* frame, int max_disp) {
+cv::Mat render(const cv::Mat& left_in, const cv::Mat& disparity_u16, const scene::SceneFrame* frame,
+               int max_disp) {
   cv::Mat left;
-  if (left_in.channels() == 1) cv::cvtColor(left_in, left, cv::COLOR_GRAY2BGR);
-  else left = left_in.clone();
+  if (left_in.channels() == 1)
+    cv::cvtColor(left_in, left, cv::COLOR_GRAY2BGR);
+  else
+    left = left_in.clone();
   cv::Mat disp = disparity_u16.empty() ? cv::Mat(left.size(), CV_8UC3, cv::Scalar(40, 40, 40))
                                        : colour_disparity(disparity_u16, max_disp);
   const double scale = left.cols / 1280.0 + 0.3;
   if (frame) {
     for (const auto& o : frame->objects) {
-      cv::rectangle(left, cv::Point2d(o.bbox[0], o.bbox[1]), cv::Point2d(o.bbox[2], o.bbox[3]), class_colour(o), 2);
+      cv::rectangle(left, cv::Point2d(o.bbox[0], o.bbox[1]), cv::Point2d(o.bbox[2], o.bbox[3]),
+                    class_colour(o), 2);
       char text[96];
-      std::snprintf(text, sizeof text, "#%d %s %.1fm %+.0fdeg", o.id, std::string(scene::to_string(o.object_class)).c_str(),
-                    o.distance_m, o.azimuth_deg);
-      label(left, text, cv::Point(static_cast<int>(o.bbox[0]), static_cast<int>(std::max(12.0, o.bbox[1] - 4))),
+      std::snprintf(text, sizeof text, "#%d %s %.1fm %+.0fdeg", o.id,
+                    std::string(scene::to_string(o.object_class)).c_str(), o.distance_m, o.azimuth_deg);
+      label(left, text,
+            cv::Point(static_cast<int>(o.bbox[0]), static_cast<int>(std::max(12.0, o.bbox[1] - 4))),
             0.5 * scale, class_colour(o));
     }
-    std::string status = "frame " + std::to_string(frame->frame) + "  health " + std::string(to_string(frame->health));
+    std::string status =
+        "frame " + std::to_string(frame->frame) + "  health " + std::string(to_string(frame->health));
     for (const auto& [name, ms] : frame->stages_ms) {
       char buf[48];
       std::snprintf(buf, sizeof buf, "  %s %.1f ms", name.c_str(), ms);
@@ -73,22 +80,16 @@ cv::Mat render(const cv::Mat& left_in, const cv::Mat& disparity_u16, const scene
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser p("sov-view", "REC --scene-log FILE --disparity-dir DIR --out DIR",
-                "Draws each replayed frame (left image with the scene log's detections above the disparity map)\n"
-                "into DIR/<t>.png and an overview sheet of up to 6 frames into DIR/overview.png.");
+  cli::Parser p(
+      "sov-view", "REC --scene-log FILE --disparity-dir DIR --out DIR",
+      "Draws each replayed frame (left image with the scene log's detections above the disparity map)\n"
+      "into DIR/<t>.png and an overview sheet of up to 6 frames into DIR/overview.png.");
   p.set_positionals("REC", 1, 1);
   p.add_option("--scene-log", "FILE", "scene log of the replay");
   p.add_option("--disparity-dir", "DIR", "disparity maps of the replay");
   p.add_option("--out", "DIR", "where to write the pictures");
   p.add_option("--max-disparity", "PX", "disparity shown as the top colour (default 128)");
-  if (auto s = p.parse(argc, argv); !s) {
-    std::cerr << s.error().message << "\n";
-    return cli::kUsageExit;
-  }
-  if (p.help_requested()) {
-    std::cout << p.help();
-    return 0;
-  }
+  if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   if (!p.value("--out")) {
     std::cerr << "sov-view: --out is required\n";
     return cli::kUsageExit;
@@ -134,11 +135,12 @@ int main(int argc, char** argv) {
     }
     cv::Mat disp;
     if (auto dir = p.value("--disparity-dir")) {
-      disp = cv::imread((fs::path(*dir) / (std::to_string(images->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
+      disp =
+          cv::imread((fs::path(*dir) / (std::to_string(images->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
     }
     auto it = frames.find(images->t);
-    cv::Mat pic = render(images->left, disp, it == frames.end() ? nullptr : &it->second,
-                         max_disp->value_or(128));
+    cv::Mat pic =
+        render(images->left, disp, it == frames.end() ? nullptr : &it->second, max_disp->value_or(128));
     cv::imwrite((out / (std::to_string(images->t) + ".png")).string(), pic);
     if (i % step == 0 && sheet.size() < 6) {
       cv::Mat small;
@@ -146,7 +148,8 @@ int main(int argc, char** argv) {
       sheet.push_back(small);
     }
   }
-  while (sheet.size() % 3 != 0) sheet.push_back(cv::Mat(sheet[0].size(), sheet[0].type(), cv::Scalar(0, 0, 0)));
+  while (sheet.size() % 3 != 0)
+    sheet.push_back(cv::Mat(sheet[0].size(), sheet[0].type(), cv::Scalar(0, 0, 0)));
   std::vector<cv::Mat> rows;
   for (std::size_t i = 0; i < sheet.size(); i += 3) {
     cv::Mat row;

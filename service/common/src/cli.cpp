@@ -1,6 +1,7 @@
 #include "sov/common/cli.h"
 
 #include <charconv>
+#include <iostream>
 #include <sstream>
 
 namespace sov::cli {
@@ -81,6 +82,18 @@ Status Parser::parse(int argc, const char* const* argv, int first) {
   if (positionals_.size() > positional_max_)
     return usage("unexpected argument '" + positionals_.back() + "'");
   return {};
+}
+
+std::optional<int> Parser::parse_or_exit_code(int argc, const char* const* argv, int first) {
+  if (auto s = parse(argc, argv, first); !s) {
+    std::cerr << s.error().message << "\n";
+    return kUsageExit;
+  }
+  if (help_) {
+    std::cout << help();
+    return 0;
+  }
+  return std::nullopt;
 }
 
 std::string Parser::help() const {

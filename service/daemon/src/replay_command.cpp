@@ -22,14 +22,7 @@ int replay_command(int argc, const char* const* argv) {
   p.add_option("--belt-log", "FILE", "belt frames sent (not in this build yet)");
   p.add_option("--max-frames", "N", "stop after N frames");
   p.add_option("--config", "FILE", "configuration file (not in this build yet)");
-  if (auto s = p.parse(argc, argv, 2); !s) {
-    std::cerr << s.error().message << "\n";
-    return cli::kUsageExit;
-  }
-  if (p.help_requested()) {
-    std::cout << p.help();
-    return 0;
-  }
+  if (auto code = p.parse_or_exit_code(argc, argv, 2)) return *code;
   for (const char* later : {"--fused-depth-dir", "--trajectory", "--audio-wav", "--belt-log", "--config"}) {
     if (p.has(later)) {
       std::cerr << "sovd replay: " << later << " is not available in this build yet\n";

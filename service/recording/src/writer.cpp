@@ -18,8 +18,9 @@ constexpr const char* kImuHeader =
     "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]";
 constexpr const char* kPoseHeader = "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z";
 
-/// PNG written under a temporary name and renamed, so a listed file is always complete.
-Status write_png(const fs::path& file, const cv::Mat& img) {
+}  // namespace
+
+Status write_png_atomically(const fs::path& file, const cv::Mat& img) {
   const fs::path tmp = file.string() + ".partial.png";
   bool ok = false;
   try {
@@ -33,8 +34,6 @@ Status write_png(const fs::path& file, const cv::Mat& img) {
   if (ec) return make_error(ErrorCode::kIo, file.string() + ": " + ec.message());
   return {};
 }
-
-}  // namespace
 
 struct RecordingWriter::Impl {
   fs::path dir;
@@ -106,8 +105,8 @@ Status RecordingWriter::add_frame(TimestampNs t, const cv::Mat& left, const cv::
     }
   }
   const std::string name = std::to_string(t) + ".png";
-  if (auto s = write_png(m.dir / "cam0" / "data" / name, left); !s) return s;
-  if (auto s = write_png(m.dir / "cam1" / "data" / name, right); !s) return s;
+  if (auto s = write_png_atomically(m.dir / "cam0" / "data" / name, left); !s) return s;
+  if (auto s = write_png_atomically(m.dir / "cam1" / "data" / name, right); !s) return s;
   m.cam0 << t << ',' << name << '\n';
   m.cam1 << t << ',' << name << '\n';
   if (auto s = m.flushed(m.cam0, m.dir / "cam0" / "data.csv"); !s) return s;
@@ -155,7 +154,7 @@ static Status write_gt_u16(const fs::path& dir, TimestampNs t, const cv::Mat& im
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return make_error(ErrorCode::kIo, dir.string() + ": " + ec.message());
-  return write_png(dir / (std::to_string(t) + ".png"), img);
+  return write_png_atomically(dir / (std::to_string(t) + ".png"), img);
 }
 
 Status RecordingWriter::add_gt_depth(TimestampNs t, const cv::Mat& depth_mm_u16) {

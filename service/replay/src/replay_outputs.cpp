@@ -1,6 +1,6 @@
 #include "replay_outputs.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "sov/recording/recording.h"
 
 #include "sov/pipeline/disparity_stage.h"
 
@@ -43,19 +43,9 @@ Status ReplayOutputs::add_scene(const scene::SceneFrame& frame) {
 Status ReplayOutputs::add_disparity(TimestampNs t, const cv::Mat& disparity_f32) {
   if (!disparity_dir_) return {};
   const fs::path file = *disparity_dir_ / (std::to_string(t) + ".png");
-  const fs::path tmp = file.string() + ".partial.png";
-  cv::Mat encoded = disparity_f32.empty() ? cv::Mat() : pipeline::encode_disparity_u16(disparity_f32);
-  if (encoded.empty()) return {};  // no disparity this frame (a stage failed): nothing to write
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp.string(), encoded, {cv::IMWRITE_PNG_COMPRESSION, 1});
-  } catch (const cv::Exception& e) {
-    return make_error(ErrorCode::kIo, file.string() + ": " + e.err);
-  }
-  if (!ok) return make_error(ErrorCode::kIo, file.string() + ": cannot write PNG");
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) return make_error(ErrorCode::kIo, file.string() + ": " + ec.message());
+  if (disparity_f32.empty()) return {};  // no disparity this frame (a stage failed): nothing to write
+  if (auto s = recording::write_png_atomically(file, pipeline::encode_disparity_u16(disparity_f32)); !s)
+    return s;
   written_.push_back(file);
   return {};
 }

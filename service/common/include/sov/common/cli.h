@@ -29,6 +29,10 @@ class Parser {
   /// Parses argv[first..argc). "--help" sets help_requested().
   Status parse(int argc, const char* const* argv, int first = 1);
 
+  /// parse(), then the usual handling: on --help prints help() to stdout and returns 0; on a usage
+  /// error prints it to stderr and returns kUsageExit; returns nullopt when the program goes on.
+  std::optional<int> parse_or_exit_code(int argc, const char* const* argv, int first = 1);
+
   bool help_requested() const { return help_; }
   std::string help() const;
 

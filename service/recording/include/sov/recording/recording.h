@@ -80,6 +80,10 @@ class RecordingReader {
   std::vector<std::string> gt_objects_;
 };
 
+/// \brief Writes a PNG (fast compression) under a temporary name and renames it into place, so a
+/// file under its final name is always complete.
+Status write_png_atomically(const std::filesystem::path& file, const cv::Mat& image);
+
 /// \brief Writes a recording folder. Every index row is appended only after the files it names are
 /// complete, so a recording cut short (power loss, stop) is still a valid, shorter recording.
 class RecordingWriter {
