@@ -172,18 +172,16 @@ TEST_F(RecordingTest, DuplicateTimestampsNameFileAndLine) {
 }
 
 TEST_F(RecordingTest, MalformedRowsNameFileAndLine) {
-  const fs::path csv = rec_ / "cam0" / "data.csv";
   for (const std::string bad :
        {"1066666667", "1066666667,a.png,extra", "10x6,a.png", "-5,a.png", "1066666667,../x.png"}) {
-    test::write_small_recording(tmp_ / ("r" + std::to_string(std::hash<std::string>{}(bad))));
     const fs::path rec = tmp_ / ("r" + std::to_string(std::hash<std::string>{}(bad)));
+    test::write_small_recording(rec);
     const fs::path file = rec / "cam0" / "data.csv";
     replace_line(file, 3, bad);
     auto r = RecordingReader::open(rec);
     ASSERT_FALSE(r.ok()) << "accepted row '" << bad << "'";
     EXPECT_THAT(r.error().message, HasSubstr(file.string() + ":3: malformed row")) << bad;
   }
-  (void)csv;
 }
 
 TEST_F(RecordingTest, MalformedImuRowNamesFileAndLine) {

@@ -3,8 +3,7 @@
 namespace sov::pipeline {
 
 Pipeline::Pipeline(const recording::StereoCalibration& calib, const PipelineConfig& config)
-    : config_(config),
-      rectify_(std::make_unique<RectifyStage>(calib, config.rectify_budget_ms)),
+    : rectify_(std::make_unique<RectifyStage>(calib, config.rectify_budget_ms)),
       disparity_(std::make_unique<DisparityStage>(config.disparity, config.disparity_budget_ms)) {}
 
 PipelineOutput Pipeline::process(const StereoFrame& frame) {

@@ -42,7 +42,6 @@ class Pipeline {
   std::vector<const StageBase*> stages() const;
 
  private:
-  PipelineConfig config_;
   StageRunner runner_;
   std::unique_ptr<RectifyStage> rectify_;
   std::unique_ptr<DisparityStage> disparity_;
