@@ -1,6 +1,7 @@
 add_subdirectory(common)
 add_subdirectory(recording)
 add_subdirectory(scene)
+add_subdirectory(stage)
 add_subdirectory(pipeline)
 add_subdirectory(replay)
 add_subdirectory(daemon)

@@ -78,7 +78,7 @@ TEST(Pipeline, RecoversAKnownConstantDisparity) {
   PipelineConfig config;
   config.disparity.num_disparities = 32;
   Pipeline pipe(calib, config);
-  PipelineOutput out = pipe.process({7, 0, l, r});
+  PipelineOutput out = pipe.process({7, 0, l, r, {}});
   ASSERT_FALSE(out.error.has_value()) << out.error->message;
   ASSERT_EQ(out.disparity.disparity.size(), cv::Size(w, h));
   cv::Mat inner = out.disparity.disparity(cv::Rect(40, 10, w - 80, h - 20));
@@ -105,7 +105,7 @@ TEST(Pipeline, RectifiesADistortedRigBeforeMatching) {
   EXPECT_FALSE(stage.identity());
   EXPECT_NEAR(stage.geometry().baseline_m, 0.12, 1e-9);
   cv::Mat img = test::textured_image(160, 120, 5);
-  auto out = stage.process({1, 0, img, img});
+  auto out = stage.process({1, 0, img, img, {}});
   ASSERT_TRUE(out.ok());
   EXPECT_EQ(out->left_grey.size(), cv::Size(160, 120));
   EXPECT_GT(cv::norm(out->left_grey, img, cv::NORM_L1), 0.0) << "undistortion must move pixels";
@@ -115,7 +115,7 @@ TEST(Pipeline, AWrongSizedFrameFailsTheRectifyStage) {
   auto calib = recording::StereoCalibration::rectified_rig(64, 48, 50, 32, 24, 0.1);
   Pipeline pipe(calib, {});
   cv::Mat img(10, 10, CV_8UC1, cv::Scalar(0));
-  PipelineOutput out = pipe.process({1, 0, img, img});
+  PipelineOutput out = pipe.process({1, 0, img, img, {}});
   ASSERT_TRUE(out.error.has_value());
   EXPECT_EQ(out.scene.health, Health::kFault);
   EXPECT_EQ(out.scene.stages_ms.size(), 1u) << "the stages after a failed one are skipped";

@@ -1,6 +1,7 @@
 #include "sov/replay/replay.h"
 
 #include <chrono>
+#include <limits>
 
 #include "replay_outputs.h"
 #include "sov/recording/recording.h"
@@ -20,12 +21,19 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
       options.max_frames < 0
           ? reader->frame_count()
           : std::min<std::size_t>(reader->frame_count(), static_cast<std::size_t>(options.max_frames));
+  const std::vector<recording::ImuSample>& imu = reader->imu();
+  std::size_t next_imu = 0;
+  TimestampNs previous_t = std::numeric_limits<TimestampNs>::min();
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < n; ++i) {
     auto images = reader->load_frame(i);
     if (!images) return images.error();
     pipeline::StereoFrame frame{images->t, static_cast<std::int64_t>(i), std::move(images->left),
-                                std::move(images->right)};
+                                std::move(images->right), {}};
+    // The IMU samples of (previous frame, this frame]: what the daemon's IMU thread delivers.
+    while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
+    while (next_imu < imu.size() && imu[next_imu].t <= frame.t) frame.imu.push_back(imu[next_imu++]);
+    previous_t = frame.t;
     pipeline::PipelineOutput out = pipe.process(frame);
     if (out.scene.health != Health::kOk) ++summary.frames_not_ok;
     if (auto s = outputs.add_scene(out.scene); !s) return s.error();

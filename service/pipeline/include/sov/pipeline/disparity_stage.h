@@ -5,8 +5,8 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include "sov/pipeline/frames.h"
-#include "sov/pipeline/stage.h"
+#include "sov/stage/frames.h"
+#include "sov/stage/stage.h"
 
 namespace sov::pipeline {
 

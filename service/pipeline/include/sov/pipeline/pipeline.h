@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "sov/pipeline/disparity_stage.h"
-#include "sov/pipeline/frames.h"
+#include "sov/stage/frames.h"
 #include "sov/pipeline/rectify_stage.h"
-#include "sov/pipeline/stage.h"
+#include "sov/stage/stage.h"
 #include "sov/recording/calibration.h"
 #include "sov/scene/scene_frame.h"
 

@@ -3,8 +3,8 @@
 // distortion removal and row alignment with OpenCV's stereoRectify maps; the identity (no copy)
 // when the recording is already rectified.
 
-#include "sov/pipeline/frames.h"
-#include "sov/pipeline/stage.h"
+#include "sov/stage/frames.h"
+#include "sov/stage/stage.h"
 #include "sov/recording/calibration.h"
 
 namespace sov::pipeline {

@@ -1,4 +1,4 @@
-#include "sov/pipeline/stage.h"
+#include "sov/stage/stage.h"
 
 #include <algorithm>
 #include <cmath>
