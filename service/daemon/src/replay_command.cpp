@@ -16,14 +16,15 @@ int replay_command(int argc, const char* const* argv) {
   p.set_positionals("REC (a recording folder)", 1, 1);
   p.add_option("--scene-log", "FILE", "scene log, JSON Lines, one line a frame");
   p.add_option("--disparity-dir", "DIR", "one uint16 PNG a frame, disparity * 256 (KITTI convention)");
-  p.add_option("--fused-depth-dir", "DIR", "fused depth maps (not in this build yet)");
-  p.add_option("--trajectory", "FILE", "TUM trajectory (not in this build yet)");
+  p.add_option("--fused-depth-dir", "DIR",
+               "one uint16 PNG a frame: the confident fused model's depth, millimetres, 0 = none");
+  p.add_option("--trajectory", "FILE", "TUM trajectory `t tx ty tz qx qy qz qw`, first frame = world");
   p.add_option("--audio-wav", "FILE", "rendered audio (not in this build yet)");
   p.add_option("--belt-log", "FILE", "belt frames sent (not in this build yet)");
   p.add_option("--max-frames", "N", "stop after N frames");
   p.add_option("--config", "FILE", "configuration file (not in this build yet)");
   if (auto code = p.parse_or_exit_code(argc, argv, 2)) return *code;
-  for (const char* later : {"--fused-depth-dir", "--trajectory", "--audio-wav", "--belt-log", "--config"}) {
+  for (const char* later : {"--audio-wav", "--belt-log", "--config"}) {
     if (p.has(later)) {
       std::cerr << "sovd replay: " << later << " is not available in this build yet\n";
       return cli::kUsageExit;
@@ -33,6 +34,8 @@ int replay_command(int argc, const char* const* argv) {
   options.recording = p.positionals()[0];
   if (auto v = p.value("--scene-log")) options.scene_log = *v;
   if (auto v = p.value("--disparity-dir")) options.disparity_dir = *v;
+  if (auto v = p.value("--fused-depth-dir")) options.fused_depth_dir = *v;
+  if (auto v = p.value("--trajectory")) options.trajectory = *v;
   auto max_frames = p.int_value("--max-frames", 0, INT64_MAX);
   if (!max_frames) {
     std::cerr << max_frames.error().message << "\n";

@@ -12,7 +12,8 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
   auto reader = recording::RecordingReader::open(options.recording);
   if (!reader) return reader.error();
 
-  ReplayOutputs outputs(options.scene_log, options.disparity_dir);
+  ReplayOutputs outputs(
+      {options.scene_log, options.disparity_dir, options.fused_depth_dir, options.trajectory});
   if (auto s = outputs.open(); !s) return s.error();
 
   pipeline::Pipeline pipe(reader->calibration(), options.config);
@@ -38,13 +39,15 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
     if (out.scene.health != Health::kOk) ++summary.frames_not_ok;
     if (auto s = outputs.add_scene(out.scene); !s) return s.error();
     if (auto s = outputs.add_disparity(frame.t, out.disparity.disparity); !s) return s.error();
+    if (auto s = outputs.add_fused_depth(frame.t, out.fused_depth_m); !s) return s.error();
+    if (auto s = outputs.add_pose(frame.t, out.T_world_cam0); !s) return s.error();
     if (observer) observer(frame, out);
     ++summary.frames;
   }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.fps = summary.wall_s > 0 ? static_cast<double>(summary.frames) / summary.wall_s : 0.0;
   for (const pipeline::StageBase* stage : pipe.stages()) {
-    summary.stages.push_back({stage->name(), stage->stats().percentile_ms(50),
+    summary.stages.push_back({stage->name(), stage->budget_ms(), stage->stats().percentile_ms(50),
                               stage->stats().percentile_ms(95), stage->stats().overruns(),
                               stage->stats().failures()});
   }

@@ -1,61 +1,116 @@
 #include "replay_outputs.h"
 
-#include "sov/recording/recording.h"
+#include <cstdio>
 
 #include "sov/pipeline/disparity_stage.h"
+#include "sov/recording/recording.h"
 
 namespace sov::replay {
 namespace fs = std::filesystem;
 
-ReplayOutputs::ReplayOutputs(std::optional<fs::path> scene_log, std::optional<fs::path> disparity_dir)
-    : disparity_dir_(std::move(disparity_dir)) {
-  if (scene_log) scene_log_ = std::make_unique<AtomicTextFile>(*scene_log);
-}
-
-ReplayOutputs::~ReplayOutputs() {
-  if (committed_) return;
+FrameImageDir::~FrameImageDir() {
+  if (kept_) return;
   std::error_code ec;
   for (const fs::path& p : written_) fs::remove(p, ec);
-  if (created_disparity_dir_) fs::remove(*disparity_dir_, ec);  // only succeeds when empty
+  if (created_) fs::remove(dir_, ec);  // only succeeds when empty
 }
 
-Status ReplayOutputs::open() {
-  if (scene_log_) {
-    if (auto s = scene_log_->open(); !s) return s;
-  }
-  if (disparity_dir_) {
-    std::error_code ec;
-    if (!fs::exists(*disparity_dir_, ec)) created_disparity_dir_ = true;
-    fs::create_directories(*disparity_dir_, ec);
-    if (ec) return make_error(ErrorCode::kIo, disparity_dir_->string() + ": " + ec.message());
-  }
+Status FrameImageDir::open() {
+  std::error_code ec;
+  if (!fs::exists(dir_, ec)) created_ = true;
+  fs::create_directories(dir_, ec);
+  if (ec) return make_error(ErrorCode::kIo, dir_.string() + ": " + ec.message());
   return {};
 }
 
-Status ReplayOutputs::add_scene(const scene::SceneFrame& frame) {
-  if (!scene_log_) return {};
-  scene_log_->stream() << scene::to_json_line(frame) << '\n';
-  if (!scene_log_->stream())
-    return make_error(ErrorCode::kIo, scene_log_->target().string() + ": write failed");
-  return {};
-}
-
-Status ReplayOutputs::add_disparity(TimestampNs t, const cv::Mat& disparity_f32) {
-  if (!disparity_dir_) return {};
-  const fs::path file = *disparity_dir_ / (std::to_string(t) + ".png");
-  if (disparity_f32.empty()) return {};  // no disparity this frame (a stage failed): nothing to write
-  if (auto s = recording::write_png_atomically(file, pipeline::encode_disparity_u16(disparity_f32)); !s)
-    return s;
+Status FrameImageDir::add(TimestampNs t, const cv::Mat& image) {
+  const fs::path file = dir_ / (std::to_string(t) + ".png");
+  if (auto s = recording::write_png_atomically(file, image); !s) return s;
   written_.push_back(file);
   return {};
 }
 
-Status ReplayOutputs::commit() {
-  if (scene_log_) {
-    if (auto s = scene_log_->commit(); !s) return s;
+ReplayOutputs::ReplayOutputs(const ReplayOutputPaths& paths) {
+  if (paths.scene_log) scene_log_ = std::make_unique<AtomicTextFile>(*paths.scene_log);
+  if (paths.trajectory) trajectory_ = std::make_unique<AtomicTextFile>(*paths.trajectory);
+  if (paths.disparity_dir) disparity_ = std::make_unique<FrameImageDir>(*paths.disparity_dir);
+  if (paths.fused_depth_dir) fused_depth_ = std::make_unique<FrameImageDir>(*paths.fused_depth_dir);
+}
+
+Status ReplayOutputs::open() {
+  for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
+    if (!f) continue;
+    if (auto s = f->open(); !s) return s;
   }
-  committed_ = true;
+  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get()}) {
+    if (!d) continue;
+    if (auto s = d->open(); !s) return s;
+  }
   return {};
+}
+
+namespace {
+
+Status write_line(AtomicTextFile& file, const std::string& line) {
+  file.stream() << line << '\n';
+  if (!file.stream()) return make_error(ErrorCode::kIo, file.target().string() + ": write failed");
+  return {};
+}
+
+}  // namespace
+
+Status ReplayOutputs::add_scene(const scene::SceneFrame& frame) {
+  if (!scene_log_) return {};
+  return write_line(*scene_log_, scene::to_json_line(frame));
+}
+
+Status ReplayOutputs::add_disparity(TimestampNs t, const cv::Mat& disparity_f32) {
+  if (!disparity_ || disparity_f32.empty()) return {};
+  return disparity_->add(t, pipeline::encode_disparity_u16(disparity_f32));
+}
+
+Status ReplayOutputs::add_fused_depth(TimestampNs t, const cv::Mat& depth_m) {
+  if (!fused_depth_ || depth_m.empty()) return {};
+  return fused_depth_->add(t, encode_depth_mm_u16(depth_m));
+}
+
+Status ReplayOutputs::add_pose(TimestampNs t, const Eigen::Isometry3d& T_world_cam0) {
+  if (!trajectory_) return {};
+  return write_line(*trajectory_, tum_line(t, T_world_cam0));
+}
+
+Status ReplayOutputs::commit() {
+  for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
+    if (!f) continue;
+    if (auto s = f->commit(); !s) return s;
+  }
+  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get()}) {
+    if (d) d->keep();
+  }
+  return {};
+}
+
+cv::Mat encode_depth_mm_u16(const cv::Mat& depth_m) {
+  cv::Mat mm;
+  depth_m.convertTo(mm, CV_32F, 1000.0);
+  // Beyond the uint16 range is "none", not a clipped 65.535 m that would look like a measurement.
+  cv::Mat too_far = mm > 65535.0;
+  mm.setTo(0.0, too_far);
+  cv::Mat out;
+  mm.convertTo(out, CV_16U);  // rounds; <= 0 saturates to 0
+  return out;
+}
+
+std::string tum_line(TimestampNs t, const Eigen::Isometry3d& T_world_cam0) {
+  const Eigen::Quaterniond q(T_world_cam0.rotation());
+  const Eigen::Vector3d p = T_world_cam0.translation();
+  // Seconds printed from the integer nanoseconds: a double would round them at 1e9 s.
+  const TimestampNs abs_t = t < 0 ? -t : t;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s%lld.%09lld %.6f %.6f %.6f %.9f %.9f %.9f %.9f", t < 0 ? "-" : "",
+                static_cast<long long>(abs_t / 1'000'000'000), static_cast<long long>(abs_t % 1'000'000'000),
+                p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+  return buf;
 }
 
 }  // namespace sov::replay

@@ -1,11 +1,14 @@
 #pragma once
-// The files a replay writes, kept so that a failed replay leaves nothing half-written that looks valid.
+// The files a replay writes, kept so that a failed replay leaves nothing half-written that looks valid:
+// text outputs are renamed into place at commit(); image folders are removed again (with what was
+// written into them) when the replay fails.
 
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "sov/common/atomic_file.h"
@@ -14,23 +17,55 @@
 
 namespace sov::replay {
 
+/// \brief A folder of one PNG a frame, `<t>.png`.
+class FrameImageDir {
+ public:
+  explicit FrameImageDir(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  ~FrameImageDir();  ///< removes what was written (and the folder if it made it) unless kept
+
+  Status open();
+  Status add(TimestampNs t, const cv::Mat& image);
+  void keep() { kept_ = true; }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<std::filesystem::path> written_;
+  bool created_ = false;
+  bool kept_ = false;
+};
+
+struct ReplayOutputPaths {
+  std::optional<std::filesystem::path> scene_log;
+  std::optional<std::filesystem::path> disparity_dir;
+  std::optional<std::filesystem::path> fused_depth_dir;
+  std::optional<std::filesystem::path> trajectory;
+};
+
 class ReplayOutputs {
  public:
-  ReplayOutputs(std::optional<std::filesystem::path> scene_log,
-                std::optional<std::filesystem::path> disparity_dir);
-  ~ReplayOutputs();  ///< removes everything written unless commit() succeeded
+  explicit ReplayOutputs(const ReplayOutputPaths& paths);
 
   Status open();
   Status add_scene(const scene::SceneFrame& frame);
+  /// Disparity in pixels (CV_32F); empty: the stage did not run this frame, nothing is written.
   Status add_disparity(TimestampNs t, const cv::Mat& disparity_f32);
+  /// Fused depth in metres (CV_32F); empty: nothing is written, as for the disparity.
+  Status add_fused_depth(TimestampNs t, const cv::Mat& depth_m);
+  Status add_pose(TimestampNs t, const Eigen::Isometry3d& T_world_cam0);
   Status commit();
 
  private:
-  std::optional<std::filesystem::path> disparity_dir_;
   std::unique_ptr<AtomicTextFile> scene_log_;
-  std::vector<std::filesystem::path> written_;
-  bool created_disparity_dir_ = false;
-  bool committed_ = false;
+  std::unique_ptr<AtomicTextFile> trajectory_;
+  std::unique_ptr<FrameImageDir> disparity_;
+  std::unique_ptr<FrameImageDir> fused_depth_;
 };
+
+/// uint16 PNG encoding of a depth map (FORMATS.md): millimetres, rounded, 0 where there is none or
+/// beyond 65.535 m.
+cv::Mat encode_depth_mm_u16(const cv::Mat& depth_m);
+
+/// One TUM line: `t tx ty tz qx qy qz qw`, t in seconds.
+std::string tum_line(TimestampNs t, const Eigen::Isometry3d& T_world_cam0);
 
 }  // namespace sov::replay

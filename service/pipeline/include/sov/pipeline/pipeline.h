@@ -27,6 +27,11 @@ struct PipelineConfig {
 struct PipelineOutput {
   scene::SceneFrame scene;
   DisparityFrame disparity;    ///< empty when the disparity stage did not run
+  std::optional<MotionEstimate> motion;  ///< the egomotion stage's estimate, when it ran
+  /// The camera's pose, the first frame being the world: the product of the motion estimates.
+  Eigen::Isometry3d T_world_cam0 = Eigen::Isometry3d::Identity();
+  cv::Mat fused_depth_m;  ///< CV_32F, the confident fused model in this frame; empty when not run
+  std::size_t model_points = 0;  ///< points in the fused model after this frame
   std::optional<Error> error;  ///< the first stage failure of this frame, if any
 };
 

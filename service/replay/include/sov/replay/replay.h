@@ -19,12 +19,15 @@ struct ReplayOptions {
   std::filesystem::path recording;
   std::optional<std::filesystem::path> scene_log;
   std::optional<std::filesystem::path> disparity_dir;
+  std::optional<std::filesystem::path> fused_depth_dir;
+  std::optional<std::filesystem::path> trajectory;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };
 
 struct StageSummary {
   std::string name;
+  double budget_ms = 0;
   double median_ms = 0;
   double p95_ms = 0;
   std::uint64_t overruns = 0;
