@@ -7,3 +7,6 @@ sov_add_executable(sov-eval-disparity
 sov_add_executable(sov-view
   SOURCES sov_view_main.cpp
   DEPS sov_recording sov_scene sov_common OpenCV::imgcodecs OpenCV::imgproc)
+sov_add_executable(sov-bench-disparity
+  SOURCES sov_bench_disparity_main.cpp
+  DEPS sov_pipeline sov_recording sov_common OpenCV::core)

@@ -1,7 +1,21 @@
 #pragma once
-// \brief Dense disparity (the paper's section 3.2 (1); the paper used ELAS). The first baseline is
-// OpenCV's semi-global matcher with a left-right consistency check and speckle removal; invalid
-// pixels stay invalid (no hole filling: an invented depth could hide an obstacle).
+// \brief Dense disparity (the paper's section 3.2 (1); the paper used ELAS).
+//
+// Design (chosen by measurement, see DisparityConfig): OpenCV's semi-global matcher (SGBM_3WAY) runs
+// on the pair downscaled by 2 (INTER_AREA), with half the search range, its left-right consistency
+// check (disp12_max_diff, in half-resolution pixels) and speckle removal. The half-resolution map
+// (1/16 px steps, i.e. 1/8 px at full resolution) is brought back to the input resolution with a
+// guided upsampling: of the 4 nearest half-resolution samples, the one whose grey value best matches
+// the full-resolution pixel picks the surface, and the samples of that surface (within 1 half-res px)
+// are blended bilinearly. So object edges follow the full-resolution image and no disparity of one
+// surface is blended into another. On 1280x720 this cuts the cost volume by 8 against a
+// full-resolution match at the same depth range, at a KITTI D1 cost measured within ~0.5 points.
+//
+// Hole filling (safe for obstacle detection): only gaps along a row of at most fill_max_gap_px
+// pixels whose two ends have disparities within fill_max_step_px of each other are filled, linearly
+// between the two. A gap between a far background and a near object (an occlusion band, an edge)
+// is never filled, so a far disparity can never be extended over a near object. All other invalid
+// pixels stay invalid (<= 0): an invented depth could hide an obstacle.
 
 #include <opencv2/calib3d.hpp>
 
@@ -11,34 +25,64 @@
 namespace sov::pipeline {
 
 struct DisparityConfig {
-  /// Search range, a multiple of 16. 128 reaches 0.8 m on the device's rig (f*b = 105 px m) and 3 m
-  /// on KITTI; a wider range costs time and, measured on KITTI, accuracy (more ambiguous matches).
+  /// Search range at the input resolution, a multiple of 16 (32 with half_resolution). 128 reaches
+  /// 0.82 m on the device's rig (f*b = 105 px m) and 3 m on KITTI; a wider range costs time and,
+  /// measured on KITTI, accuracy (more ambiguous matches).
   int num_disparities = 128;
+  /// Match at half the input resolution and upsample (see the file comment). Measured on 1280x720
+  /// frames, 2 cores: the full-resolution SGBM_3WAY with 128 disparities takes ~144 ms.
+  bool half_resolution = true;
   /// Match the left border too: the left image is padded by the search range (border replicated) so
   /// the leftmost columns get disparities instead of a blind band as wide as the range.
   bool pad_left_border = true;
-  int block_size = 5;         ///< odd, matching window side in pixels
-  int uniqueness_ratio = 10;  ///< percent margin of the best cost over the second best
-  int speckle_window = 100;   ///< pixels: smaller disconnected blobs are removed
-  int speckle_range = 2;      ///< disparity steps inside one blob
-  int disp12_max_diff = 1;    ///< left-right consistency tolerance, pixels
-  int pre_filter_cap = 63;
+  int block_size = 5;         ///< odd, matching window side in (matching-resolution) pixels
+  int p1 = 8;                 ///< SGM small-step penalty, times block_size^2
+  int p2 = 32;                ///< SGM large-step penalty, times block_size^2
+  int uniqueness_ratio = 5;   ///< percent margin of the best cost over the second best
+  int speckle_window = 100;   ///< matching-resolution pixels: smaller disconnected blobs are removed
+  /// Disparity steps (matching-resolution px) inside one blob: 1 half-resolution px = the 2 px the
+  /// full-resolution design used.
+  int speckle_range = 1;
+  int disp12_max_diff = 1;    ///< left-right consistency tolerance, matching-resolution pixels
+  /// Clip of SGBM's x-gradient prefilter. Measured at half resolution, 31 against 63: KITTI D1-all
+  /// 7.10/4.83/1.56/6.34 % against 7.21/5.28/1.59/6.16 % (2015/000000, 000001, 2012/000000,
+  /// 000070), simulated street 9.41 % against 9.40 %.
+  int pre_filter_cap = 31;
   bool three_way = true;  ///< SGBM_3WAY (3 directions, fast) instead of the 5-direction SGBM
+  /// Hole filling along rows (see the file comment): longest gap filled, input pixels (0 = none) ...
+  int fill_max_gap_px = 8;
+  /// ... and the largest disparity difference between the gap's two ends, pixels.
+  float fill_max_step_px = 1.0f;
 };
 
 class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
  public:
   DisparityStage(const DisparityConfig& config, double budget_ms);
 
+  /// \brief The left image's disparity at the input resolution (CV_32F px, <= 0 = none); an error
+  /// on empty, non-8-bit-grey or differently sized images.
   Result<DisparityFrame> process(const RectifiedFrame& in) override;
+  /// Search range at the input resolution, pixels.
   int num_disparities() const { return num_disparities_; }
 
  private:
-  int num_disparities_;
-  bool pad_;
+  int num_disparities_;  ///< at the input resolution
+  int match_disparities_;  ///< at the matching resolution
+  DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat raw_, padded_left_, padded_right_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_;
 };
+
+/// \brief Upsamples a disparity map of the pair downscaled by 2 (CV_32F, in its own pixels, <= 0 =
+/// none) to `guide_full`'s size, guided by the grey images at both resolutions (see the file
+/// comment); the result is in full-resolution pixels (twice the input values).
+cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guide_half,
+                              const cv::Mat& guide_full);
+
+/// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
+/// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
+/// ends. Other gaps (a border, a jump from far background to a near object) stay invalid.
+void fill_small_row_gaps(cv::Mat& disparity, int max_gap, float max_step);
 
 /// uint16 PNG encoding of FORMATS.md: disparity * 256, 0 where there is none.
 cv::Mat encode_disparity_u16(const cv::Mat& disparity_f32);
