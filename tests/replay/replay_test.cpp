@@ -194,8 +194,8 @@ TEST(SovdReplay, AFrameThatFailsToDecodeMidwayRemovesWhatWasWritten) {
   EXPECT_EQ(files_in(tmp / "disp"), 0u) << "maps of the frames before the bad one are removed too";
 }
 
-/// The issue's acceptance figure: SGBM on real KITTI 2015 frames, D1-all after background
-/// interpolation at most 12 % (OpenCV's SGBM scores 10.9 % on the benchmark).
+/// The issue's acceptance figure: the disparity stage on real KITTI 2015 and 2012 frames, D1-all
+/// after background interpolation at most 7.5 % on each (issue 3's target).
 TEST(SovdReplayKitti, D1AllOfEachKittiFrameWithGroundTruth) {
   const fs::path data = test::shared_data_dir();
   if (!fs::is_directory(data / "kitti2015"))
@@ -222,7 +222,7 @@ TEST(SovdReplayKitti, D1AllOfEachKittiFrameWithGroundTruth) {
           eval::score_disparity(eval::decode_disparity_u16(gt), eval::decode_disparity_u16(written));
       std::printf("%s %s: D1-all %.2f %%, density %.1f %%\n", folder, id.c_str(), 100 * score.d1(),
                   100 * score.density());
-      EXPECT_LE(score.d1(), 0.12) << folder << " " << id;
+      EXPECT_LE(score.d1(), 0.075) << folder << " " << id;
     }
   }
 }

@@ -126,6 +126,7 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
   out.index = in.index;
   out.geometry = in.geometry;
   out.disparity = config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
+  if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, ge_, gg_);
   if (config_.fill_max_gap_px > 0) fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
   return out;
 }
@@ -178,6 +179,62 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
     }
   });
   return out;
+}
+
+void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
+                     cv::Mat& ge, cv::Mat& gg) {
+  CV_Assert(disparity.type() == CV_32FC1 && left_grey.type() == CV_8UC1 && right_grey.type() == CV_8UC1);
+  CV_Assert(disparity.size() == left_grey.size() && left_grey.size() == right_grey.size());
+  const int w = disparity.cols, h = disparity.rows;
+  if (w < 3) return;
+  // Reused between frames of one size: fresh large buffers cost a page fault per 4 KiB each frame.
+  ge.create(h, w, CV_32FC1);
+  gg.create(h, w, CV_32FC1);
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    std::vector<float> warped(static_cast<std::size_t>(w));
+    for (int v = rows.start; v < rows.end; ++v) {
+      const float* d = disparity.ptr<float>(v);
+      const std::uint8_t* r = right_grey.ptr<std::uint8_t>(v);
+      const std::uint8_t* l = left_grey.ptr<std::uint8_t>(v);
+      // The right image warped into the left one by the current disparity: R(u - d(u)), linear.
+      for (int u = 0; u < w; ++u) {
+        const float x = std::clamp(static_cast<float>(u) - std::max(d[u], 0.0f), 0.0f, static_cast<float>(w - 1));
+        const int x0 = std::min(static_cast<int>(x), w - 2);
+        const float a = x - static_cast<float>(x0);
+        warped[static_cast<std::size_t>(u)] = (1.0f - a) * r[x0] + a * r[x0 + 1];
+      }
+      // Per pixel: g = dR/du of the warped image (central difference), e = warped - left. With
+      // d = d0 + delta, R(u - d) ~ warped - delta * g, so the least-squares delta over a box is
+      // sum(g e) / sum(g g).
+      float* pge = ge.ptr<float>(v);
+      float* pgg = gg.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        const float g = 0.5f * (warped[static_cast<std::size_t>(std::min(u + 1, w - 1))] -
+                                warped[static_cast<std::size_t>(std::max(u - 1, 0))]);
+        const float e = warped[static_cast<std::size_t>(u)] - static_cast<float>(l[u]);
+        pge[u] = g * e;
+        pgg[u] = g * g;
+      }
+    }
+  });
+  const cv::Size box(window | 1, window | 1);
+  cv::boxFilter(ge, ge, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  cv::boxFilter(gg, gg, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  // Texture: a mean squared gradient of at least 1 grey level per pixel over the box.
+  const auto min_gg = static_cast<float>(box.area());
+  constexpr float kMaxStepPx = 0.5f;  // sub-pixel correction only (file comment of the header)
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      float* d = disparity.ptr<float>(v);
+      const float* num = ge.ptr<float>(v);
+      const float* den = gg.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        const float delta = num[u] / std::max(den[u], min_gg);
+        const bool take = (d[u] > 0.0f) & (den[u] >= min_gg) & (std::fabs(delta) <= kMaxStepPx);
+        d[u] = take ? std::max(d[u] + delta, 0.0f) : d[u];
+      }
+    }
+  });
 }
 
 void fill_small_row_gaps(cv::Mat& disparity, int max_gap, float max_step) {

@@ -11,6 +11,15 @@
 // surface is blended into another. On 1280x720 this cuts the cost volume by 8 against a
 // full-resolution match at the same depth range, at a KITTI D1 cost measured within ~0.5 points.
 //
+// Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
+// at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
+// input resolution: the right image warped by the current disparity, the 1-D shift that best aligns
+// it with the left image over a refine_window box, accepted where the window has texture and the
+// step is at most 0.5 px: a sub-pixel correction only, the whole pixels come from SGM (a larger step
+// means the window straddles an edge or the match is ambiguous; the pixel keeps its value).
+// Measured: median error on textured synthetic planes from 0.47/0.33/0.23 px without it to below
+// 0.2 px; KITTI D1-all unchanged within 0.05 points (with a 1 px limit it rose by up to 0.2).
+//
 // Hole filling (safe for obstacle detection): only gaps along a row of at most fill_max_gap_px
 // pixels whose two ends have disparities within fill_max_step_px of each other are filled, linearly
 // between the two. A gap between a far background and a near object (an occlusion band, an edge)
@@ -49,6 +58,9 @@ struct DisparityConfig {
   /// 000070), simulated street 9.41 % against 9.40 %.
   int pre_filter_cap = 31;
   bool three_way = true;  ///< SGBM_3WAY (3 directions, fast) instead of the 5-direction SGBM
+  /// One full-resolution Lucas-Kanade sub-pixel step (see the file comment) over this box, pixels
+  /// (0 = off).
+  int refine_window = 7;
   /// Hole filling along rows (see the file comment): longest gap filled, input pixels (0 = none) ...
   int fill_max_gap_px = 8;
   /// ... and the largest disparity difference between the gap's two ends, pixels.
@@ -70,7 +82,7 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, ge_, gg_;
 };
 
 /// \brief Upsamples a disparity map of the pair downscaled by 2 (CV_32F, in its own pixels, <= 0 =
@@ -78,6 +90,12 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
 /// comment); the result is in full-resolution pixels (twice the input values).
 cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guide_half,
                               const cv::Mat& guide_full);
+
+/// \brief One Lucas-Kanade step on the disparity (CV_32F, <= 0 = none) of a grey pair (see the
+/// file comment), in place; `window` is the box side in pixels; ge and gg are work buffers (kept by
+/// the caller so that frames of one size reuse them).
+void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
+                     cv::Mat& ge, cv::Mat& gg);
 
 /// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
 /// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
