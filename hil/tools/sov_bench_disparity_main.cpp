@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <vector>
 
+#include <sys/resource.h>
 #include <opencv2/core/utility.hpp>
 
 #include "sov/common/cli.h"
@@ -18,6 +19,12 @@
 using namespace sov;
 
 namespace {
+
+long minor_page_faults() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_minflt;
+}
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -33,6 +40,7 @@ struct Variant {
   pipeline::DisparityStage stage;
   std::vector<double> ms;
   std::vector<double> cpu_ms;  ///< process CPU time, all threads: load-independent cost
+  std::vector<double> faults;  ///< minor page faults (each costs ~10 us on the shared dev VM)
 };
 
 }  // namespace
@@ -40,10 +48,11 @@ struct Variant {
 int main(int argc, char** argv) {
   cli::Parser p("sov-bench-disparity", "REC [--frames N] [--repeat K] [--compare-full]",
                 "Times the disparity stage (default configuration) on the rectified frames of REC at\n"
-                "the recording's resolution and prints the median and p95 ms per frame and the number\n"
-                "of OpenCV threads, and the median process CPU time (all threads; on a shared, loaded\n"
-                "machine the wall time grows, the CPU time hardly). --compare-full also times the full-resolution matcher, interleaved\n"
-                "frame by frame so both see the same machine load. Exit 2 on a bad input.");
+                "the recording's resolution and prints the median and p95 ms per frame, the number of\n"
+                "OpenCV threads and the median process CPU time (all threads: on a shared, loaded\n"
+                "machine the wall time grows, the CPU time hardly). --compare-full also times the\n"
+                "full-resolution matcher, interleaved frame by frame so both see the same load.\n"
+                "Exit 2 on a bad input.");
   p.set_positionals("REC", 1, 1);
   p.add_option("--frames", "N", "use the first N frames (default: all)");
   p.add_option("--repeat", "K", "run each frame K times (default 1)");
@@ -52,7 +61,8 @@ int main(int argc, char** argv) {
   auto frames_opt = p.int_value("--frames", 1, 1'000'000);
   auto repeat_opt = p.int_value("--repeat", 1, 1000);
   if (!frames_opt || !repeat_opt) {
-    std::cerr << "sov-bench-disparity: " << (!frames_opt ? frames_opt.error() : repeat_opt.error()).message << "\n";
+    std::cerr << "sov-bench-disparity: " << (!frames_opt ? frames_opt.error() : repeat_opt.error()).message
+              << "\n";
     return cli::kUsageExit;
   }
   auto rec = recording::RecordingReader::open(p.positionals()[0]);
@@ -95,26 +105,31 @@ int main(int argc, char** argv) {
     size = rectified->left_grey.size();
     for (int k = 0; k < repeat; ++k) {
       for (auto& v : variants) {
+        const long f0 = minor_page_faults();
         const std::clock_t c0 = std::clock();
         const auto t0 = std::chrono::steady_clock::now();
         auto out = v->stage.process(*rectified);
         const auto t1 = std::chrono::steady_clock::now();
         const std::clock_t c1 = std::clock();
+        const long f1 = minor_page_faults();
         if (!out) {
           std::cerr << "sov-bench-disparity: " << out.error().message << "\n";
           return 1;
         }
         v->ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         v->cpu_ms.push_back(1000.0 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC);
+        v->faults.push_back(static_cast<double>(f1 - f0));
       }
     }
   }
   std::printf("%dx%d, %zu frames x %d, OpenCV threads %d\n", size.width, size.height, n, repeat,
               cv::getNumThreads());
   for (const auto& v : variants) {
-    std::printf("%-16s %d disparities: median %.1f ms  p95 %.1f ms  (%zu runs); CPU time median %.1f ms\n",
-                v->name, v->stage.num_disparities(), percentile(v->ms, 50), percentile(v->ms, 95), v->ms.size(),
-                percentile(v->cpu_ms, 50));
+    std::printf(
+        "%-16s %d disparities: median %.1f ms  p95 %.1f ms  (%zu runs); CPU time median %.1f ms; "
+        "median %.0f page faults\n",
+        v->name, v->stage.num_disparities(), percentile(v->ms, 50), percentile(v->ms, 95), v->ms.size(),
+        percentile(v->cpu_ms, 50), percentile(v->faults, 50));
   }
   return 0;
 }

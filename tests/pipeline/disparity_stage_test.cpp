@@ -19,7 +19,8 @@ float sample(const cv::Mat& t, float x, float y) {
   const int x0 = std::min(static_cast<int>(x), t.cols - 2), y0 = std::min(static_cast<int>(y), t.rows - 2);
   const float ax = x - static_cast<float>(x0), ay = y - static_cast<float>(y0);
   auto at = [&](int yy, int xx) { return static_cast<float>(t.at<std::uint8_t>(yy, xx)); };
-  return (1 - ay) * ((1 - ax) * at(y0, x0) + ax * at(y0, x0 + 1)) + ay * ((1 - ax) * at(y0 + 1, x0) + ax * at(y0 + 1, x0 + 1));
+  return (1 - ay) * ((1 - ax) * at(y0, x0) + ax * at(y0, x0 + 1)) +
+         ay * ((1 - ax) * at(y0 + 1, x0) + ax * at(y0 + 1, x0 + 1));
 }
 
 /// A rectified pair: a background plane of disparity bg(u) = bg0 + bg_slope * u (left-image
@@ -45,15 +46,16 @@ Scene make_scene(int w, int h, float bg0, float bg_slope, cv::Rect box = {}, flo
     for (int u = 0; u < w; ++u) {
       const auto uf = static_cast<float>(u);
       const bool fg_here = in_box(uf, v);
-      s.left.at<std::uint8_t>(v, u) = cv::saturate_cast<std::uint8_t>(sample(fg_here ? tf : tb, uf + m, static_cast<float>(v)));
+      s.left.at<std::uint8_t>(v, u) =
+          cv::saturate_cast<std::uint8_t>(sample(fg_here ? tf : tb, uf + m, static_cast<float>(v)));
       s.truth.at<float>(v, u) = fg_here ? fg : bg0 + bg_slope * uf;
       // Right image column u: the box if it covers u + fg there, else the plane point with
       // ub - (bg0 + bg_slope * ub) = u.
       const float ufg = uf + fg;
       const float ub = (uf + bg0) / (1.0f - bg_slope);
       const bool box_seen = box.area() > 0 && in_box(ufg, v);
-      s.right.at<std::uint8_t>(v, u) =
-          cv::saturate_cast<std::uint8_t>(box_seen ? sample(tf, ufg + m, static_cast<float>(v)) : sample(tb, ub + m, static_cast<float>(v)));
+      s.right.at<std::uint8_t>(v, u) = cv::saturate_cast<std::uint8_t>(
+          box_seen ? sample(tf, ufg + m, static_cast<float>(v)) : sample(tb, ub + m, static_cast<float>(v)));
     }
   }
   return s;
@@ -102,8 +104,8 @@ TEST(DisparityStage, RecoversSubPixelDisparityOfPlanes) {
     auto out = stage.process(frame_of(s));
     ASSERT_TRUE(out.ok()) << out.error().message;
     const Errors e = errors_in(out->disparity, s.truth, interior);
-    std::printf("plane d0 %.1f slope %.2f: median error %.3f px, p95 %.3f px, %.1f %% valid\n", d0, slope, e.median,
-                e.p95, 100 * e.valid);
+    std::printf("plane d0 %.1f slope %.2f: median error %.3f px, p95 %.3f px, %.1f %% valid\n", d0, slope,
+                e.median, e.p95, 100 * e.valid);
     EXPECT_GT(e.valid, 0.95) << "d0 " << d0 << " slope " << slope;
     // Sub-pixel: the median error is well below the 0.5 px of an integer matcher (measured
     // 0.13/0.06/0.04 px median, 0.57/0.45/0.52 px p95).
@@ -206,7 +208,8 @@ TEST(DisparityStage, HoleFillingNeverExtendsTheBackgroundOverANearObject) {
         const bool at_edge = outer.contains({u, v}) && !inner.contains({u, v});
         if (!at_edge && std::fabs(x - sc.s.truth.at<float>(v, u)) > 3.0f) ++filled_wrong;
       }
-      if (inner.contains({u, v}) && x > 0.0f && std::fabs(x - OcclusionScene::kFg) > 3.0f) ++background_on_box;
+      if (inner.contains({u, v}) && x > 0.0f && std::fabs(x - OcclusionScene::kFg) > 3.0f)
+        ++background_on_box;
     }
   }
   EXPECT_EQ(filled_wrong, 0) << "of " << filled << " filled pixels";

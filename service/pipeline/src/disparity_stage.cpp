@@ -39,8 +39,8 @@ std::vector<Taps> make_taps(int full, int half) {
 /// 0 (weight 1 - wy1) and 1 (wy1). Written without branches (selects only, every arithmetic done
 /// unconditionally) so that it vectorizes under the default -ftrapping-math.
 void blend_row(float* __restrict dst, const float* __restrict pd0, const float* __restrict pd1,
-               const float* __restrict pg0, const float* __restrict pg1, const float* __restrict gfull,
-               int n, int c_off, float ax, int parity, float wy1) {
+               const float* __restrict pg0, const float* __restrict pg1, const float* __restrict gfull, int n,
+               int c_off, float ax, int parity, float wy1) {
   const float wy0 = 1.0f - wy1;
   const float w00 = (1 - ax) * wy0, w01 = ax * wy0, w10 = (1 - ax) * wy1, w11 = ax * wy1;
   for (int i = 0; i < n; ++i) {
@@ -92,8 +92,8 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
   }
   const int min_side = config_.half_resolution ? 4 : 2;
   if (l.cols < min_side || l.rows < min_side) {
-    return make_error(ErrorCode::kInvalidInput, "disparity: image smaller than " + std::to_string(min_side) +
-                                                    " px");
+    return make_error(ErrorCode::kInvalidInput,
+                      "disparity: image smaller than " + std::to_string(min_side) + " px");
   }
   try {
     const cv::Mat* ml = &l;
@@ -110,29 +110,33 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
       const int pad = match_disparities_;
       cv::copyMakeBorder(*ml, padded_left_, 0, 0, pad, 0, cv::BORDER_REPLICATE);
       cv::copyMakeBorder(*mr, padded_right_, 0, 0, pad, 0, cv::BORDER_REPLICATE);
-      sgbm_->compute(padded_left_, padded_right_, raw_);
-      raw_ = raw_.colRange(pad, raw_.cols);
+      sgbm_->compute(padded_left_, padded_right_, raw_);  // raw_ keeps its size: no reallocation
     } else {
       sgbm_->compute(*ml, *mr, raw_);
     }
+    const int pad = config_.pad_left_border ? match_disparities_ : 0;
     // SGBM gives fixed point with 4 fractional bits; invalid pixels are (minDisparity - 1) * 16.
-    raw_.convertTo(match_disp_, CV_32F, 1.0 / 16.0);
+    raw_.colRange(pad, raw_.cols).convertTo(match_disp_, CV_32F, 1.0 / 16.0);
     cv::threshold(match_disp_, match_disp_, 0.0, 0.0, cv::THRESH_TOZERO);
+    DisparityFrame out;
+    out.t = in.t;
+    out.index = in.index;
+    out.geometry = in.geometry;
+    out.disparity =
+        config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
+    if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, ge_, gg_);
+    if (config_.fill_max_gap_px > 0)
+      fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
+    return out;
   } catch (const cv::Exception& e) {
     return make_error(ErrorCode::kInternal, "disparity: " + e.err);
   }
-  DisparityFrame out;
-  out.t = in.t;
-  out.index = in.index;
-  out.geometry = in.geometry;
-  out.disparity = config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
-  if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, ge_, gg_);
-  if (config_.fill_max_gap_px > 0) fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
-  return out;
 }
 
-cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guide_half, const cv::Mat& guide_full) {
-  CV_Assert(disparity_half.type() == CV_32FC1 && guide_half.type() == CV_8UC1 && guide_full.type() == CV_8UC1);
+cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guide_half,
+                              const cv::Mat& guide_full) {
+  CV_Assert(disparity_half.type() == CV_32FC1 && guide_half.type() == CV_8UC1 &&
+            guide_full.type() == CV_8UC1);
   CV_Assert(disparity_half.size() == guide_half.size() && !disparity_half.empty());
   const int w = guide_full.cols, h = guide_full.rows, wh = disparity_half.cols;
   // The half-resolution map is of the even-cropped pair: an odd last column/row is extrapolated.
@@ -198,7 +202,8 @@ void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat
       const std::uint8_t* l = left_grey.ptr<std::uint8_t>(v);
       // The right image warped into the left one by the current disparity: R(u - d(u)), linear.
       for (int u = 0; u < w; ++u) {
-        const float x = std::clamp(static_cast<float>(u) - std::max(d[u], 0.0f), 0.0f, static_cast<float>(w - 1));
+        const float x =
+            std::clamp(static_cast<float>(u) - std::max(d[u], 0.0f), 0.0f, static_cast<float>(w - 1));
         const int x0 = std::min(static_cast<int>(x), w - 2);
         const float a = x - static_cast<float>(x0);
         warped[static_cast<std::size_t>(u)] = (1.0f - a) * r[x0] + a * r[x0 + 1];

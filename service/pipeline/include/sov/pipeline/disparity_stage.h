@@ -8,8 +8,15 @@
 // guided upsampling: of the 4 nearest half-resolution samples, the one whose grey value best matches
 // the full-resolution pixel picks the surface, and the samples of that surface (within 1 half-res px)
 // are blended bilinearly. So object edges follow the full-resolution image and no disparity of one
-// surface is blended into another. On 1280x720 this cuts the cost volume by 8 against a
-// full-resolution match at the same depth range, at a KITTI D1 cost measured within ~0.5 points.
+// surface is blended into another. Edges are still only as sharp as the matching resolution: within
+// ~2-3 px of an object's edge either surface may be reported, and a near object is fattened by up to
+// ~5 px into the band it occludes (the safe side for obstacle detection).
+//
+// Why: on 1280x720 this cuts the cost volume by 8 against a full-resolution match of the same depth
+// range. Measured (2 shared cores; sov-bench-disparity on `sov-sim --scenario street`): ~23 ms median
+// against ~105 ms for the full-resolution SGBM_3WAY in the same run, ~40 ms against ~195 ms process
+// CPU time. KITTI D1-all (2015/000000, 000001, 2012/000000, 000070): 7.14/4.84/1.57/6.33 % against
+// 6.91/5.33/1.93/6.84 % at full resolution; simulated street D1 9.4 % against 17.6 %.
 //
 // Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
 // at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
@@ -44,16 +51,17 @@ struct DisparityConfig {
   /// Match the left border too: the left image is padded by the search range (border replicated) so
   /// the leftmost columns get disparities instead of a blind band as wide as the range.
   bool pad_left_border = true;
-  int block_size = 5;         ///< odd, matching window side in (matching-resolution) pixels
-  int p1 = 8;                 ///< SGM small-step penalty, times block_size^2
-  int p2 = 32;                ///< SGM large-step penalty, times block_size^2
-  int uniqueness_ratio = 5;   ///< percent margin of the best cost over the second best
-  int speckle_window = 100;   ///< matching-resolution pixels: smaller disconnected blobs are removed
+  int block_size = 5;        ///< odd, matching window side in (matching-resolution) pixels
+  int p1 = 8;                ///< SGM small-step penalty, times block_size^2
+  int p2 = 32;               ///< SGM large-step penalty, times block_size^2
+  int uniqueness_ratio = 5;  ///< percent margin of the best cost over the second best
+  int speckle_window = 100;  ///< matching-resolution pixels: smaller disconnected blobs are removed
   /// Disparity steps (matching-resolution px) inside one blob: 1 half-resolution px = the 2 px the
   /// full-resolution design used.
   int speckle_range = 1;
-  int disp12_max_diff = 1;    ///< left-right consistency tolerance, matching-resolution pixels
-  /// Clip of SGBM's x-gradient prefilter. Measured at half resolution, 31 against 63: KITTI D1-all
+  int disp12_max_diff = 1;  ///< left-right consistency tolerance, matching-resolution pixels
+  /// Clip of SGBM's x-gradient prefilter. Measured at half resolution (without the sub-pixel step),
+  /// 31 against 63: KITTI D1-all
   /// 7.10/4.83/1.56/6.34 % against 7.21/5.28/1.59/6.16 % (2015/000000, 000001, 2012/000000,
   /// 000070), simulated street 9.41 % against 9.40 %.
   int pre_filter_cap = 31;
@@ -78,12 +86,15 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int num_disparities() const { return num_disparities_; }
 
  private:
-  int num_disparities_;  ///< at the input resolution
+  int num_disparities_;    ///< at the input resolution
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
   cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, ge_, gg_;
 };
+
+// The helpers below check their arguments' types and sizes with CV_Assert (a programming error:
+// cv::Exception); DisparityStage::process validates its input and returns errors instead.
 
 /// \brief Upsamples a disparity map of the pair downscaled by 2 (CV_32F, in its own pixels, <= 0 =
 /// none) to `guide_full`'s size, guided by the grey images at both resolutions (see the file
