@@ -61,8 +61,8 @@ int main(int argc, char** argv) {
   auto frames_opt = p.int_value("--frames", 1, 1'000'000);
   auto repeat_opt = p.int_value("--repeat", 1, 1000);
   if (!frames_opt || !repeat_opt) {
-    std::cerr << "sov-bench-disparity: " << (!frames_opt ? frames_opt.error() : repeat_opt.error()).message
-              << "\n";
+    // The parser's message already names the program.
+    std::cerr << (!frames_opt ? frames_opt.error() : repeat_opt.error()).message << "\n";
     return cli::kUsageExit;
   }
   auto rec = recording::RecordingReader::open(p.positionals()[0]);
