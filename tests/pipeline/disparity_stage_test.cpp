@@ -232,23 +232,26 @@ TEST(FillSmallRowGaps, FillsOnlyShortGapsBetweenSimilarDisparities) {
 }
 
 TEST(DisparityStage, FindsANearObstacleAtOneMetreOnTheDeviceRig) {
-  // The device: 1280x720, f = 700 px, b = 0.15 m. A box at 1.0 m (disparity 105 px) in front of a
-  // plane at 10 m (10.5 px).
+  // The device: 1280x720, f = 700 px, b = 0.15 m. A box at 1.0 m (disparity 105 px), and at 0.85 m
+  // (123.5 px, near the end of the 128 px range), in front of a plane at 10 m (10.5 px).
   const double f = 700.0, b = 0.15;
-  const auto d_near = static_cast<float>(f * b / 1.0), d_far = static_cast<float>(f * b / 10.0);
-  const cv::Rect box(500, 200, 300, 320);
-  const Scene s = make_scene(1280, 720, d_far, 0.0f, box, d_near);
   DisparityStage stage(DisparityConfig{}, 1e9);
   ASSERT_GE(stage.num_disparities(), 128);
-  auto out = stage.process(frame_of(s, f, b));
-  ASSERT_TRUE(out.ok()) << out.error().message;
-  const Errors e = errors_in(out->disparity, s.truth, box + cv::Point(4, 4) - cv::Size(8, 8));
-  EXPECT_GT(e.valid, 0.95);
-  EXPECT_LT(e.median, 0.3);
-  cv::Mat inside = out->disparity(box + cv::Point(4, 4) - cv::Size(8, 8));
-  std::vector<float> v(inside.begin<float>(), inside.end<float>());
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  EXPECT_NEAR(f * b / v[v.size() / 2], 1.0, 0.01) << "metres";
+  for (const double z : {1.0, 0.85}) {
+    const auto d_near = static_cast<float>(f * b / z), d_far = static_cast<float>(f * b / 10.0);
+    const cv::Rect box(500, 200, 300, 320);
+    const Scene s = make_scene(1280, 720, d_far, 0.0f, box, d_near);
+    auto out = stage.process(frame_of(s, f, b));
+    ASSERT_TRUE(out.ok()) << out.error().message;
+    const cv::Rect inner = box + cv::Point(4, 4) - cv::Size(8, 8);
+    const Errors e = errors_in(out->disparity, s.truth, inner);
+    EXPECT_GT(e.valid, 0.95) << z << " m";
+    EXPECT_LT(e.median, 0.3) << z << " m";
+    cv::Mat inside = out->disparity(inner).clone();
+    std::vector<float> v(inside.begin<float>(), inside.end<float>());
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    EXPECT_NEAR(f * b / v[v.size() / 2], z, 0.01) << "metres";
+  }
 }
 
 }  // namespace
