@@ -1,3 +1,3 @@
 sov_add_component(sov_eval
-  SOURCES src/disparity_metrics.cpp
-  PUBLIC_DEPS OpenCV::core)
+  SOURCES src/disparity_metrics.cpp src/trajectory_metrics.cpp
+  PUBLIC_DEPS sov_common sov_recording OpenCV::core Eigen3::Eigen)

@@ -7,3 +7,9 @@ sov_add_executable(sov-eval-disparity
 sov_add_executable(sov-view
   SOURCES sov_view_main.cpp
   DEPS sov_recording sov_scene sov_common OpenCV::imgcodecs OpenCV::imgproc)
+sov_add_executable(sov-eval-trajectory
+  SOURCES sov_eval_trajectory_main.cpp
+  DEPS sov_eval sov_recording sov_common)
+sov_add_executable(sov-bench-egomotion
+  SOURCES sov_bench_egomotion_main.cpp
+  DEPS sov_egomotion sov_pipeline sov_eval sov_recording sov_common)
