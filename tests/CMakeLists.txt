@@ -1,6 +1,7 @@
 # One folder of tests a component; each uses sov_add_test (cmake/SovComponent.cmake).
 add_subdirectory(recording)
 add_subdirectory(scene)
+add_subdirectory(egomotion)
 add_subdirectory(pipeline)
 add_subdirectory(replay)
 add_subdirectory(eval)
