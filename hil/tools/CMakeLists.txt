@@ -10,3 +10,9 @@ sov_add_executable(sov-view
 sov_add_executable(sov-bench-disparity
   SOURCES sov_bench_disparity_main.cpp
   DEPS sov_pipeline sov_recording sov_common OpenCV::core)
+sov_add_executable(sov-eval-trajectory
+  SOURCES sov_eval_trajectory_main.cpp
+  DEPS sov_eval sov_recording sov_common)
+sov_add_executable(sov-bench-egomotion
+  SOURCES sov_bench_egomotion_main.cpp
+  DEPS sov_egomotion sov_pipeline sov_eval sov_recording sov_common)
