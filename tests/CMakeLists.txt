@@ -2,6 +2,7 @@
 add_subdirectory(recording)
 add_subdirectory(scene)
 add_subdirectory(pipeline)
+add_subdirectory(fusion)
 add_subdirectory(replay)
 add_subdirectory(eval)
 add_subdirectory(sim)

@@ -7,3 +7,6 @@ sov_add_executable(sov-eval-disparity
 sov_add_executable(sov-view
   SOURCES sov_view_main.cpp
   DEPS sov_recording sov_scene sov_common OpenCV::imgcodecs OpenCV::imgproc)
+sov_add_executable(sov-eval-fusion
+  SOURCES sov_eval_fusion_main.cpp
+  DEPS sov_fusion sov_pipeline sov_eval sov_sim sov_recording sov_common)

@@ -1,0 +1,97 @@
+#include "dynamics.h"
+
+#include <algorithm>
+
+namespace sov::fusion {
+
+DynamicsEstimator::DynamicsEstimator(const FusionConfig& config) : config_(config) {
+  slic_params_.max_superpixels = config.max_superpixels;
+  slic_params_.max_width = config.superpixel_max_width;
+  slic_params_.iterations = config.superpixel_iterations;
+  slic_params_.compactness = config.superpixel_compactness;
+  slic_params_.disparity_weight = config.superpixel_disparity_weight;
+}
+
+Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const FusionInput& in) {
+  if (auto s = validate_input(in); !s) return s.error();
+  const pipeline::RectifiedFrame& f = *in.frame;
+  const pipeline::RectifiedGeometry& g = f.geometry;
+  const int w = g.size.width, h = g.size.height;
+  const std::vector<ModelPoint>& pts = model.points();
+  const cv::Mat& map = model.fusion_map();
+  const cv::Mat& cdiff = model.colour_diff();
+
+  candidates_.create(g.size, CV_8UC1);
+  measured_.create(g.size, CV_8UC1);
+  for (int v = 0; v < h; ++v) {
+    const float* drow = in.disparity->disparity.ptr<float>(v);
+    const int* mrow = map.ptr<int>(v);
+    const float* cdrow = cdiff.ptr<float>(v);
+    std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
+    std::uint8_t* mrow_out = measured_.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      crow[u] = 0;
+      mrow_out[u] = 0;
+      const Measurement me = model.measurement(u, v, drow[u]);
+      if (!me.valid) continue;
+      const int idx = mrow[u];
+      // No fusion attempted: a new point, no evidence either way; its superpixel labels it.
+      if (idx < 0) continue;
+      mrow_out[u] = 1;
+      const ModelPoint& p = pts[static_cast<std::size_t>(idx)];
+      const Association a = model.associate(u, v, idx, me.p_cam);
+      if (a == Association::kFuse) {
+        // Fused with a point of a dynamic object: it still belongs to it until it has gained
+        // confidence (a dynamic object that stops becomes static).
+        if (p.dynamic != 0 && p.confidence + 1 < config_.min_confidence) crow[u] = 255;
+        continue;
+      }
+      // Seen through the model point: the point was in front and has gone, the measurement is the
+      // background it uncovered, not a moving thing.
+      if (a == Association::kSeenThrough) continue;
+      if (p.dynamic != 0 || cdrow[u] > config_.dynamic_grey_levels) crow[u] = 255;
+    }
+  }
+
+  slic_.segment(f.left_grey, in.disparity->disparity, slic_params_);
+  const int n = slic_.count();
+  votes_.assign(static_cast<std::size_t>(n), 0);
+  counts_.assign(static_cast<std::size_t>(n), 0);
+  const cv::Mat& labels = slic_.small_labels();
+  const int s = slic_.scale();
+  for (int v = 0; v < h; ++v) {
+    const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
+    const std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
+    const std::uint8_t* mrow = measured_.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      if (mrow[u] == 0) continue;
+      const auto l = static_cast<std::size_t>(lrow[std::min(u / s, labels.cols - 1)]);
+      ++counts_[l];
+      if (crow[u] != 0) ++votes_[l];
+    }
+  }
+  DynamicMap out;
+  out.t = f.t;
+  out.index = f.index;
+  out.superpixels = n;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // A vote needs a few measured pixels: a superpixel of sky with two stray disparities decides nothing.
+    const bool dyn = counts_[k] >= 8 && static_cast<float>(votes_[k]) >= config_.dynamic_vote * static_cast<float>(counts_[k]);
+    votes_[k] = dyn ? 1 : 0;
+    if (dyn) ++out.dynamic_superpixels;
+  }
+  out.dynamic = cv::Mat::zeros(g.size, CV_8UC1);
+  if (out.dynamic_superpixels > 0) {
+    for (int v = 0; v < h; ++v) {
+      const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
+      std::uint8_t* orow = out.dynamic.ptr<std::uint8_t>(v);
+      for (int u = 0; u < w; ++u) {
+        if (votes_[static_cast<std::size_t>(lrow[std::min(u / s, labels.cols - 1)])] != 0) orow[u] = 255;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace sov::fusion

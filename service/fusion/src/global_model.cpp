@@ -1,0 +1,343 @@
+// The global model: motion compensation, the fusion map, merging and the soft reset.
+
+#include "sov/fusion/global_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+namespace sov::fusion {
+
+namespace {
+
+bool motion_trusted(const pipeline::MotionEstimate* m, double min_confidence) {
+  return m != nullptr && m->source != pipeline::MotionSource::kNone && m->confidence >= min_confidence;
+}
+
+/// Bilinear grey level of img at (x, y); negative outside the image.
+float sample_bilinear(const cv::Mat& img, float x, float y) {
+  if (!(x >= 0) || !(y >= 0) || x > static_cast<float>(img.cols - 1) || y > static_cast<float>(img.rows - 1)) {
+    return -1;
+  }
+  const int x0 = std::min(static_cast<int>(x), std::max(0, img.cols - 2));
+  const int y0 = std::min(static_cast<int>(y), std::max(0, img.rows - 2));
+  const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
+  const float ax = x - static_cast<float>(x0), ay = y - static_cast<float>(y0);
+  const std::uint8_t* r0 = img.ptr<std::uint8_t>(y0);
+  const std::uint8_t* r1 = img.ptr<std::uint8_t>(y1);
+  return (r0[x0] * (1 - ax) + r0[x1] * ax) * (1 - ay) + (r1[x0] * (1 - ax) + r1[x1] * ax) * ay;
+}
+
+/// A point created from a measurement of this frame.
+ModelPoint new_point(const Eigen::Vector3f& m, float grey, std::uint8_t dynamic) {
+  ModelPoint p;
+  p.p_cam = m;
+  p.z_created = m.z();
+  p.grey = grey;
+  p.confidence = 1;
+  p.dynamic = dynamic;
+  p.measured = 1;
+  p.on_map = 1;
+  return p;
+}
+
+constexpr float kMaxSplatHalfPx = 1.25f;  ///< at most 3x3 pixels a point in the fused depth
+
+std::uint16_t saturating_inc(std::uint16_t v) {
+  return v == std::numeric_limits<std::uint16_t>::max() ? v : static_cast<std::uint16_t>(v + 1);
+}
+
+}  // namespace
+
+Status validate_input(const FusionInput& in) {
+  if (in.frame == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no rectified frame");
+  if (in.disparity == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no disparity map");
+  const pipeline::RectifiedGeometry& g = in.frame->geometry;
+  if (!(g.f_px > 0) || !(g.baseline_m > 0) || g.size.width <= 0 || g.size.height <= 0) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: geometry needs a positive focal length, baseline and size");
+  }
+  const cv::Mat& grey = in.frame->left_grey;
+  if (grey.empty() || grey.type() != CV_8UC1 || grey.size() != g.size) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: left_grey must be CV_8UC1 of the geometry's size " +
+                                                    std::to_string(g.size.width) + "x" + std::to_string(g.size.height));
+  }
+  const cv::Mat& d = in.disparity->disparity;
+  if (d.empty() || d.type() != CV_32FC1 || d.size() != g.size) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: disparity must be CV_32FC1 of the frame's size " +
+                                                    std::to_string(g.size.width) + "x" + std::to_string(g.size.height));
+  }
+  return {};
+}
+
+GlobalModel::GlobalModel(const FusionConfig& config) : config_(config) {}
+
+void GlobalModel::clear() {
+  points_.clear();
+  prev_grey_.release();
+}
+
+Status GlobalModel::predict(const FusionInput& in) {
+  if (auto s = validate_input(in); !s) return s;
+  const pipeline::RectifiedFrame& f = *in.frame;
+  if (predicted_ && f.index == predicted_index_ && f.t == predicted_t_) return {};
+
+  stats_ = ModelFrameStats{};
+  const cv::Size size = f.geometry.size;
+  if (size != size_) {
+    // A new resolution (or the first frame): the buffers are sized once per resolution.
+    size_ = size;
+    clear();
+    capacity_ = static_cast<std::size_t>(std::max(1.0f, config_.capacity_per_pixel) *
+                                         static_cast<float>(size.area()));
+    points_.reserve(capacity_);
+    fusion_map_.create(size, CV_32SC1);
+    zbuf_.create(size, CV_32FC1);
+    colour_diff_.create(size, CV_32FC1);
+  }
+  fx_ = static_cast<float>(f.geometry.f_px);
+  inv_f_ = 1.0f / fx_;
+  cx_ = static_cast<float>(f.geometry.cx);
+  cy_ = static_cast<float>(f.geometry.cy);
+  fb_ = static_cast<float>(f.geometry.f_px * f.geometry.baseline_m);
+  if (motion_trusted(in.motion, config_.min_motion_confidence)) {
+    T_curr_prev_ = in.motion->T_curr_prev.matrix().cast<float>();
+    const Eigen::Matrix3f R = T_curr_prev_.topLeftCorner<3, 3>();
+    const Eigen::Vector3f tr = T_curr_prev_.topRightCorner<3, 1>();
+    for (ModelPoint& p : points_) p.p_cam = R * p.p_cam + tr;
+  } else {
+    // Never fuse against a model moved by a motion nobody trusts: start over from this frame.
+    T_curr_prev_.setIdentity();
+    if (!points_.empty()) {
+      stats_.reset = true;
+      ++resets_;
+    }
+    clear();
+  }
+  build_fusion_map(f.geometry);
+  build_colour_diff(f.left_grey);
+  predicted_ = true;
+  predicted_index_ = f.index;
+  predicted_t_ = f.t;
+  return {};
+}
+
+void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
+  fusion_map_.setTo(-1);
+  zbuf_.setTo(std::numeric_limits<float>::infinity());
+  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
+  const int w = g.size.width, h = g.size.height;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    ModelPoint& p = points_[i];
+    p.measured = 0;
+    p.drop = 0;
+    p.on_map = 0;
+    const float z = p.p_cam.z();
+    int u = -1, v = -1;
+    if (z > 1e-3f) {
+      u = static_cast<int>(std::lround(fx * p.p_cam.x() / z + cx));
+      v = static_cast<int>(std::lround(fx * p.p_cam.y() / z + cy));
+    }
+    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    float& zb = zbuf_.at<float>(v, u);
+    int& idx = fusion_map_.at<int>(v, u);
+    // One point a pixel. Two points of one surface (rounding sends both here): the better tracked
+    // one is associated. Else the nearer one is what the camera sees.
+    bool wins = idx < 0;
+    if (!wins) {
+      const ModelPoint& o = points_[static_cast<std::size_t>(idx)];
+      const float tol = merge_tolerance_m(z);
+      const bool same_surface = (o.p_cam - p.p_cam).squaredNorm() < tol * tol;
+      wins = same_surface ? (p.confidence > o.confidence || (p.confidence == o.confidence && z < zb)) : z < zb;
+    }
+    if (wins) {
+      if (idx >= 0) points_[static_cast<std::size_t>(idx)].on_map = 0;
+      zb = z;
+      idx = static_cast<int>(i);
+      p.on_map = 1;
+    }
+  }
+  // A point off the map (outside the image, hidden, or beaten by a better point of its surface)
+  // cannot be tracked this frame; it is kept a while (it may come back), then dropped.
+  for (ModelPoint& p : points_) p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
+}
+
+void GlobalModel::build_colour_diff(const cv::Mat& grey) {
+  const bool have_prev = !prev_grey_.empty() && prev_grey_.size() == grey.size();
+  for (int v = 0; v < grey.rows; ++v) {
+    const int* mrow = fusion_map_.ptr<int>(v);
+    const std::uint8_t* grow = grey.ptr<std::uint8_t>(v);
+    float* crow = colour_diff_.ptr<float>(v);
+    for (int u = 0; u < grey.cols; ++u) {
+      const int idx = mrow[u];
+      if (idx < 0) {
+        crow[u] = -1;
+        continue;
+      }
+      const ModelPoint& p = points_[static_cast<std::size_t>(idx)];
+      float before = -1;
+      if (have_prev && p.uv_prev.x() >= 0) {
+        // The flow of this pixel is the point's: its previous pixel, plus the rounding offset of
+        // the point's projection to this pixel's centre.
+        const float z = p.p_cam.z();
+        const float du = static_cast<float>(u) - (fx_ * p.p_cam.x() / z + cx_);
+        const float dv = static_cast<float>(v) - (fx_ * p.p_cam.y() / z + cy_);
+        before = sample_bilinear(prev_grey_, p.uv_prev.x() + du, p.uv_prev.y() + dv);
+      }
+      if (before < 0) before = p.grey;
+      crow[u] = std::abs(static_cast<float>(grow[u]) - before);
+    }
+  }
+}
+
+Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynamic) {
+  if (auto s = validate_input(in); !s) return s.error();
+  const pipeline::RectifiedFrame& f = *in.frame;
+  if (!predicted_ || f.index != predicted_index_ || f.t != predicted_t_) {
+    return make_error(ErrorCode::kInternal, "fusion: fuse() before predict() on this frame");
+  }
+  const pipeline::RectifiedGeometry& g = f.geometry;
+  if (!dynamic.empty() && (dynamic.type() != CV_8UC1 || dynamic.size() != g.size)) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: dynamic map must be CV_8UC1 of the frame's size");
+  }
+  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
+  const int w = g.size.width, h = g.size.height;
+  const std::uint16_t min_conf = config_.min_confidence;
+
+  for (ModelPoint& p : points_) p.age = saturating_inc(p.age);
+
+  for (int v = 0; v < h; ++v) {
+    const float* drow = in.disparity->disparity.ptr<float>(v);
+    const std::uint8_t* grow = f.left_grey.ptr<std::uint8_t>(v);
+    const int* mrow = fusion_map_.ptr<int>(v);
+    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      const Measurement me = measurement(u, v, drow[u]);
+      if (!me.valid) continue;
+      const Eigen::Vector3f& m = me.p_cam;
+      const bool in_voi = config_.voi.contains(m.x(), m.y(), m.z());
+      const float grey = grow[u];
+      const std::uint8_t dyn = (dynrow != nullptr && dynrow[u] != 0) ? 1 : 0;
+      const int idx = mrow[u];
+      if (idx < 0) {
+        if (!in_voi) continue;
+        if (points_.size() >= capacity_) {
+          ++stats_.rejected_full;
+          continue;
+        }
+        points_.push_back(new_point(m, grey, dyn));
+        ++stats_.added;
+        continue;
+      }
+      ModelPoint& p = points_[static_cast<std::size_t>(idx)];
+      const Association a = associate(u, v, idx, m);
+      if (a == Association::kFuse) {
+        // 3-D mean of the fused measurements (a running average once max_mean_weight is reached).
+        // On a dynamic pixel the surface moves: the point follows the measurement instead.
+        const float n = dyn != 0 ? 0.0f : static_cast<float>(std::min<std::uint16_t>(p.confidence, config_.max_mean_weight));
+        const float k = 1.0f / (n + 1.0f);
+        p.p_cam += k * (m - p.p_cam);
+        p.grey += k * (grey - p.grey);
+        p.confidence = saturating_inc(p.confidence);
+        p.misses = 0;
+        p.measured = 1;
+        p.dynamic = dyn;
+        ++stats_.merged;
+        continue;
+      }
+      if (a == Association::kConflict && (p.p_cam - m).norm() < merge_tolerance_m(m.z())) ++stats_.conflicts_near;
+      // A tracked static point on a static pixel that does not explain the measurement is kept
+      // against what is likely a stereo outlier, unless it happens again: then the point is a
+      // ghost the camera sees through, or something new stands in front of it.
+      p.misses = static_cast<std::uint8_t>(std::min(255, p.misses + 1));
+      if (p.confidence >= 2 && p.dynamic == 0 && dyn == 0 && p.misses < config_.max_misses) {
+        ++stats_.kept_against_outlier;
+        continue;
+      }
+      // What the camera now sees on this pixel replaces the point.
+      if (!in_voi) {
+        p.drop = 1;
+        continue;
+      }
+      p = new_point(m, grey, dyn);
+      ++stats_.replaced;
+    }
+  }
+
+  // Superpixel labels hold for every point on them, measured or not; points out of view keep theirs.
+  const std::size_t n_old = points_.size();
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < n_old; ++i) {
+    ModelPoint& p = points_[i];
+    if (!dynamic.empty() && p.measured == 0 && p.unseen == 0 && p.p_cam.z() > 1e-3f) {
+      const int u = static_cast<int>(std::lround(fx * p.p_cam.x() / p.p_cam.z() + cx));
+      const int v = static_cast<int>(std::lround(fx * p.p_cam.y() / p.p_cam.z() + cy));
+      if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
+    }
+    bool keep = true;
+    if (p.drop != 0) {
+      ++stats_.dropped_hidden;  // contradicted by a measurement outside the VOI
+      keep = false;
+    } else if (!config_.voi.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z())) {
+      ++stats_.dropped_voi;
+      keep = false;
+    } else if (p.dynamic != 0 && p.measured == 0) {
+      ++stats_.dropped_dynamic;  // artefacts of moving objects do not stay behind them
+      keep = false;
+    } else if (p.confidence < min_conf && p.age >= config_.confirm_within_frames) {
+      ++stats_.dropped_unconfirmed;
+      keep = false;
+    } else if (p.unseen > config_.max_unseen_frames) {
+      ++stats_.dropped_unseen;
+      keep = false;
+    }
+    if (keep) {
+      if (out != i) points_[out] = p;
+      ++out;
+    }
+  }
+  points_.resize(out);
+
+  FusedFrame result;
+  result.t = f.t;
+  result.index = f.index;
+  result.model_reset = stats_.reset;
+  result.depth_m = cv::Mat::zeros(g.size, CV_32FC1);
+  result.points.reserve(points_.size());
+  for (ModelPoint& p : points_) {
+    const float z = p.p_cam.z();
+    const bool confident = p.confidence >= min_conf;
+    if (confident) ++result.confident_points;
+    if (p.dynamic != 0) ++result.dynamic_points;
+    p.uv_prev = {-1, -1};
+    if (z <= 1e-3f) continue;
+    const float uf = fx * p.p_cam.x() / z + cx, vf = fx * p.p_cam.y() / z + cy;
+    p.uv_prev = {uf, vf};  // where the next frame's colour difference map samples this frame
+    const int u = static_cast<int>(std::lround(uf)), v = static_cast<int>(std::lround(vf));
+    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    if (confident) {
+      // A point stands for the surface patch its first pixel saw (z0 / f wide): drawn with that
+      // footprint (half a pixel more for the rounding of its position), so a surface seen from
+      // nearer than when it was first measured stays closed instead of breaking into dots.
+      const float hs = std::min(kMaxSplatHalfPx, 0.5f * p.z_created / z + 0.25f);
+      const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))), u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
+      const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))), v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
+      for (int vv = v0; vv <= v1; ++vv) {
+        float* drow = result.depth_m.ptr<float>(vv);
+        for (int uu = u0; uu <= u1; ++uu) {
+          if (drow[uu] == 0 || z < drow[uu]) drow[uu] = z;
+        }
+      }
+    }
+    if ((confident && p.dynamic == 0) || p.dynamic != 0) {
+      result.points.push_back(SegmentationPoint{p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0, {u, v}});
+    }
+  }
+  result.model_points = points_.size();
+  f.left_grey.copyTo(prev_grey_);
+  return result;
+}
+
+}  // namespace sov::fusion
