@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -15,7 +15,6 @@
 #include "sov/common/cli.h"
 #include "sov/eval/fusion_metrics.h"
 #include "sov/fusion/fusion_stages.h"
-#include "sov/fusion/global_model.h"
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/pipeline/rectify_stage.h"
 #include "sov/recording/recording.h"
@@ -31,6 +30,20 @@ Eigen::Isometry3d to_isometry(const recording::PoseSample& s) {
   T.linear() = Eigen::Quaterniond(s.q_wxyz[0], s.q_wxyz[1], s.q_wxyz[2], s.q_wxyz[3]).normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(s.p[0], s.p[1], s.p[2]);
   return T;
+}
+
+/// CPU time of the calling thread, ms: the stages are single-threaded, and on a shared machine the
+/// wall clock also counts the time other processes had the core.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 int fail(const std::string& message) {
@@ -95,6 +108,7 @@ int main(int argc, char** argv) {
   eval::DepthDeviation single_total, fused_total;
   eval::DynamicScore dyn_total;
   std::size_t max_model = 0;
+  std::vector<double> cpu_ms[2];
 
   Eigen::Isometry3d T_world_prev = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < n; ++i) {
@@ -123,34 +137,15 @@ int main(int argc, char** argv) {
     T_world_prev = T_world_curr;
 
     const fusion::FusionInput in{&*rect, &*disp, &motion};
+    const double c0 = thread_cpu_ms();
     auto dyn = runner.run(*stages.dynamics, in, timings);
+    const double c1 = thread_cpu_ms();
     if (!dyn) return fail(dyn.error().message);
-    if (std::getenv("SOV_FUSION_DEBUG2") != nullptr && setup && i > 0) {
-      sim::RenderOptions ro;
-      const sim::View view = sim::render_view(setup->scene, setup->scene.at(sim::sim_time_s(sf.t)), setup->camera,
-                                              T_world_curr, ro);
-      const fusion::GlobalModel& gm = stages.fusion->model();
-      long long cnt[6] = {0, 0, 0, 0, 0, 0};
-      double cd_sum = 0;
-      for (int v = 0; v < view.ids.rows; ++v) for (int u = 0; u < view.ids.cols; ++u) {
-        const int id = view.ids.at<int>(v, u);
-        if (!(id > 0 && setup->scene.objects[static_cast<std::size_t>(id - 1)].dynamic())) continue;
-        const auto me = gm.measurement(u, v, disp->disparity.at<float>(v, u));
-        if (!me.valid) { ++cnt[0]; continue; }
-        const int idx = gm.fusion_map().at<int>(v, u);
-        if (idx < 0) { ++cnt[1]; continue; }
-        const auto a = gm.associate(u, v, idx, me.p_cam);
-        cd_sum += gm.colour_diff().at<float>(v, u);
-        if (a == fusion::Association::kFuse) ++cnt[2];
-        else if (a == fusion::Association::kSeenThrough) ++cnt[3];
-        else if (stages.dynamics->candidates().at<std::uint8_t>(v, u)) ++cnt[5];
-        else ++cnt[4];
-      }
-      std::printf("   person px: nomeas %lld nopoint %lld fuse %lld through %lld conflict-nocand %lld cand %lld  mean cdiff %.1f\n",
-                  cnt[0], cnt[1], cnt[2], cnt[3], cnt[4], cnt[5], cd_sum / std::max(1LL, cnt[2] + cnt[3] + cnt[4] + cnt[5]));
-    }
     auto fused = runner.run(*stages.fusion, fusion::FusionStageInput{in, &*dyn}, timings);
+    const double c2 = thread_cpu_ms();
     if (!fused) return fail(fused.error().message);
+    cpu_ms[0].push_back(c1 - c0);
+    cpu_ms[1].push_back(c2 - c1);
     max_model = std::max(max_model, fused->model_points);
 
     auto gt_mm = rec->load_gt_depth(i);
@@ -162,31 +157,6 @@ int main(int argc, char** argv) {
     const cv::Mat voi = eval::box_mask(gt, g.f_px, g.cx, g.cy, box);
     const auto single = eval::depth_deviation(gt, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi);
     const auto fd = eval::depth_deviation(gt, fused->depth_m, voi);
-    if (std::getenv("SOV_FUSION_DEBUG") != nullptr && i >= first_scored) {
-      const cv::Mat sz = eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m);
-      double s_sum = 0, f_sum = 0, s_out = 0, f_out = 0, s_sg = 0, f_sg = 0; long long nb = 0;
-      for (int v = 0; v < gt.rows; ++v) for (int u = 0; u < gt.cols; ++u) {
-        if (!voi.at<std::uint8_t>(v, u)) continue;
-        const float zg = gt.at<float>(v, u), zs = sz.at<float>(v, u), zf = fused->depth_m.at<float>(v, u);
-        if (!(zs > 0) || !(zf > 0)) continue;
-        const double es = std::abs(zs - zg) / zg, ef = std::abs(zf - zg) / zg;
-        s_sum += es; f_sum += ef; ++nb; s_sg += (zs - zg) / zg; f_sg += (zf - zg) / zg;
-        if (es > 0.1) s_out += es;
-        if (ef > 0.1) f_out += ef;
-      }
-      {
-        double dd[4] = {0, 0, 0, 0}; long long dn[4] = {0, 0, 0, 0};
-        for (int v = 0; v < gt.rows; ++v) for (int u = 0; u < gt.cols; ++u) {
-          const float zg = gt.at<float>(v, u), de = disp->disparity.at<float>(v, u);
-          if (!(zg > 0) || !(de > 0) || !voi.at<std::uint8_t>(v, u)) continue;
-          const int b = std::min(3, static_cast<int>(zg / 1.5f));
-          dd[b] += de - g.f_px * g.baseline_m / zg; ++dn[b];
-        }
-        std::printf("   disparity signed error by depth 0-1.5,1.5-3,3-4.5,4.5+: %.3f %.3f %.3f %.3f px\n", dd[0] / std::max(1LL, dn[0]), dd[1] / std::max(1LL, dn[1]), dd[2] / std::max(1LL, dn[2]), dd[3] / std::max(1LL, dn[3]));
-      }
-      std::printf("   paired %lld px: single %.2f %% (outliers>10%% contribute %.2f), fused %.2f %% (outliers %.2f) signed single %.2f fused %.2f\n", nb,
-                  100 * s_sum / nb, 100 * s_out / nb, 100 * f_sum / nb, 100 * f_out / nb, 100 * s_sg / nb, 100 * f_sg / nb);
-    }
     std::optional<eval::DynamicScore> ds;
     if (setup && i > 0) {
       sim::RenderOptions ro;
@@ -206,12 +176,6 @@ int main(int argc, char** argv) {
         }
       }
       ds = eval::dynamic_score(truth, dyn->dynamic, voi);
-      if (std::getenv("SOV_FUSION_DEBUG") != nullptr) {
-        cv::Mat measured = (disp->disparity > 0) & voi;
-        const auto c = eval::dynamic_score(truth, stages.dynamics->candidates(), measured);
-        std::printf("   candidates on measured VOI px: dynamic %.1f %% of %lld, static %.2f %% of %lld\n", 100 * c.recall(),
-                    c.dynamic_pixels, 100 * c.false_positive_rate(), c.static_pixels);
-      }
       dyn_total.add(*ds);
     }
     std::printf("frame %3zu  single %.2f %% cov %.1f %%  fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  "
@@ -222,12 +186,6 @@ int main(int argc, char** argv) {
     if (ds) {
       std::printf("  dyn recall %.1f %% (%lld px) fp %.2f %%", 100 * ds->recall(), ds->dynamic_pixels,
                   100 * ds->false_positive_rate());
-    }
-    if (std::getenv("SOV_FUSION_DEBUG") != nullptr) {
-      const auto& st = stages.fusion->model().last_stats();
-      std::printf("\n   merged %zu added %zu replaced %zu kept %zu full %zu | drop voi %zu unconf %zu dyn %zu hidden %zu unseen %zu near-conflicts %zu",
-                  st.merged, st.added, st.replaced, st.kept_against_outlier, st.rejected_full, st.dropped_voi,
-                  st.dropped_unconfirmed, st.dropped_dynamic, st.dropped_hidden, st.dropped_unseen, st.conflicts_near);
     }
     std::printf("\n");
     if (i >= first_scored) {
@@ -247,10 +205,12 @@ int main(int argc, char** argv) {
                 dyn_total.static_pixels);
   }
   std::printf("max model points %zu\n", max_model);
-  for (const pipeline::StageBase* s : {static_cast<const pipeline::StageBase*>(stages.dynamics.get()),
-                                       static_cast<const pipeline::StageBase*>(stages.fusion.get())}) {
-    std::printf("%s: median %.2f ms, p95 %.2f ms over %llu frames\n", s->name().c_str(), s->stats().percentile_ms(50),
-                s->stats().percentile_ms(95), static_cast<unsigned long long>(s->stats().runs()));
+  const pipeline::StageBase* timed[2] = {stages.dynamics.get(), stages.fusion.get()};
+  for (int k = 0; k < 2; ++k) {
+    const pipeline::StageBase* s = timed[k];
+    std::printf("%s: wall median %.2f ms, p95 %.2f ms; thread CPU median %.2f ms, p95 %.2f ms; over %llu frames\n",
+                s->name().c_str(), s->stats().percentile_ms(50), s->stats().percentile_ms(95), percentile(cpu_ms[k], 50),
+                percentile(cpu_ms[k], 95), static_cast<unsigned long long>(s->stats().runs()));
   }
   return 0;
 }

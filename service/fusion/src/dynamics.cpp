@@ -22,24 +22,22 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   const cv::Mat& cdiff = model.colour_diff();
 
   candidates_.create(g.size, CV_8UC1);
-  measured_.create(g.size, CV_8UC1);
+  voters_.create(g.size, CV_8UC1);
+  const cv::Mat& assoc = model.associations();
   for (int v = 0; v < h; ++v) {
-    const float* drow = in.disparity->disparity.ptr<float>(v);
     const int* mrow = map.ptr<int>(v);
     const float* cdrow = cdiff.ptr<float>(v);
+    const std::uint8_t* arow = assoc.ptr<std::uint8_t>(v);
     std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
-    std::uint8_t* mrow_out = measured_.ptr<std::uint8_t>(v);
+    std::uint8_t* vrow = voters_.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
       crow[u] = 0;
-      mrow_out[u] = 0;
-      const Measurement me = model.measurement(u, v, drow[u]);
-      if (!me.valid) continue;
-      const int idx = mrow[u];
-      // No fusion attempted: a new point, no evidence either way; its superpixel labels it.
-      if (idx < 0) continue;
-      mrow_out[u] = 1;
-      const ModelPoint& p = pts[static_cast<std::size_t>(idx)];
-      const Association a = model.associate(u, v, idx, me.p_cam);
+      const auto a = static_cast<Association>(arow[u]);
+      // Only attempted fusions vote: a pixel without a measurement or without a model point (a new
+      // point) is no evidence either way; its superpixel labels it.
+      vrow[u] = a == Association::kNoMeasurement || a == Association::kNoPoint ? 0 : 1;
+      if (vrow[u] == 0) continue;
+      const ModelPoint& p = pts[static_cast<std::size_t>(mrow[u])];
       if (a == Association::kFuse) {
         // Fused with a point of a dynamic object: it still belongs to it until it has gained
         // confidence (a dynamic object that stops becomes static).
@@ -62,7 +60,7 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   for (int v = 0; v < h; ++v) {
     const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
     const std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
-    const std::uint8_t* mrow = measured_.ptr<std::uint8_t>(v);
+    const std::uint8_t* mrow = voters_.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
       if (mrow[u] == 0) continue;
       const auto l = static_cast<std::size_t>(lrow[std::min(u / s, labels.cols - 1)]);

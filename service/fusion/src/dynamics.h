@@ -35,7 +35,7 @@ class DynamicsEstimator {
   FusionConfig config_;
   SuperpixelParams slic_params_;
   GridSlic slic_;
-  cv::Mat candidates_, measured_;
+  cv::Mat candidates_, voters_;
   std::vector<int> votes_, counts_;
 };
 

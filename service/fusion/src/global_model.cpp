@@ -96,6 +96,7 @@ Status GlobalModel::predict(const FusionInput& in) {
     fusion_map_.create(size, CV_32SC1);
     zbuf_.create(size, CV_32FC1);
     colour_diff_.create(size, CV_32FC1);
+    assoc_.create(size, CV_8UC1);
   }
   fx_ = static_cast<float>(f.geometry.f_px);
   inv_f_ = 1.0f / fx_;
@@ -117,7 +118,7 @@ Status GlobalModel::predict(const FusionInput& in) {
     clear();
   }
   build_fusion_map(f.geometry);
-  build_colour_diff(f.left_grey);
+  associate_pixels(f.left_grey, in.disparity->disparity);
   predicted_ = true;
   predicted_index_ = f.index;
   predicted_t_ = f.t;
@@ -137,8 +138,9 @@ void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
     const float z = p.p_cam.z();
     int u = -1, v = -1;
     if (z > 1e-3f) {
-      u = static_cast<int>(std::lround(fx * p.p_cam.x() / z + cx));
-      v = static_cast<int>(std::lround(fx * p.p_cam.y() / z + cy));
+      const float inv_z = 1.0f / z;
+      u = round_px(fx * p.p_cam.x() * inv_z + cx);
+      v = round_px(fx * p.p_cam.y() * inv_z + cy);
     }
     if (u < 0 || v < 0 || u >= w || v >= h) continue;
     float& zb = zbuf_.at<float>(v, u);
@@ -164,16 +166,24 @@ void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
   for (ModelPoint& p : points_) p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
 }
 
-void GlobalModel::build_colour_diff(const cv::Mat& grey) {
+void GlobalModel::associate_pixels(const cv::Mat& grey, const cv::Mat& disparity) {
   const bool have_prev = !prev_grey_.empty() && prev_grey_.size() == grey.size();
   for (int v = 0; v < grey.rows; ++v) {
     const int* mrow = fusion_map_.ptr<int>(v);
     const std::uint8_t* grow = grey.ptr<std::uint8_t>(v);
+    const float* drow = disparity.ptr<float>(v);
     float* crow = colour_diff_.ptr<float>(v);
+    std::uint8_t* arow = assoc_.ptr<std::uint8_t>(v);
     for (int u = 0; u < grey.cols; ++u) {
       const int idx = mrow[u];
+      crow[u] = -1;
+      const Measurement me = measurement(u, v, drow[u]);
+      if (!me.valid) {
+        arow[u] = static_cast<std::uint8_t>(Association::kNoMeasurement);
+        continue;
+      }
       if (idx < 0) {
-        crow[u] = -1;
+        arow[u] = static_cast<std::uint8_t>(Association::kNoPoint);
         continue;
       }
       const ModelPoint& p = points_[static_cast<std::size_t>(idx)];
@@ -181,13 +191,14 @@ void GlobalModel::build_colour_diff(const cv::Mat& grey) {
       if (have_prev && p.uv_prev.x() >= 0) {
         // The flow of this pixel is the point's: its previous pixel, plus the rounding offset of
         // the point's projection to this pixel's centre.
-        const float z = p.p_cam.z();
-        const float du = static_cast<float>(u) - (fx_ * p.p_cam.x() / z + cx_);
-        const float dv = static_cast<float>(v) - (fx_ * p.p_cam.y() / z + cy_);
+        const float inv_z = 1.0f / p.p_cam.z();
+        const float du = static_cast<float>(u) - (fx_ * p.p_cam.x() * inv_z + cx_);
+        const float dv = static_cast<float>(v) - (fx_ * p.p_cam.y() * inv_z + cy_);
         before = sample_bilinear(prev_grey_, p.uv_prev.x() + du, p.uv_prev.y() + dv);
       }
       if (before < 0) before = p.grey;
       crow[u] = std::abs(static_cast<float>(grow[u]) - before);
+      arow[u] = static_cast<std::uint8_t>(associate(u, v, idx, me.p_cam));
     }
   }
 }
@@ -212,11 +223,12 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     const float* drow = in.disparity->disparity.ptr<float>(v);
     const std::uint8_t* grow = f.left_grey.ptr<std::uint8_t>(v);
     const int* mrow = fusion_map_.ptr<int>(v);
+    const std::uint8_t* arow = assoc_.ptr<std::uint8_t>(v);
     const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
-      const Measurement me = measurement(u, v, drow[u]);
-      if (!me.valid) continue;
-      const Eigen::Vector3f& m = me.p_cam;
+      const auto a = static_cast<Association>(arow[u]);
+      if (a == Association::kNoMeasurement) continue;
+      const Eigen::Vector3f m = measurement(u, v, drow[u]).p_cam;
       const bool in_voi = config_.voi.contains(m.x(), m.y(), m.z());
       const float grey = grow[u];
       const std::uint8_t dyn = (dynrow != nullptr && dynrow[u] != 0) ? 1 : 0;
@@ -232,7 +244,6 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
         continue;
       }
       ModelPoint& p = points_[static_cast<std::size_t>(idx)];
-      const Association a = associate(u, v, idx, m);
       if (a == Association::kFuse) {
         // 3-D mean of the fused measurements (a running average once max_mean_weight is reached).
         // On a dynamic pixel the surface moves: the point follows the measurement instead.
@@ -271,9 +282,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   std::size_t out = 0;
   for (std::size_t i = 0; i < n_old; ++i) {
     ModelPoint& p = points_[i];
-    if (!dynamic.empty() && p.measured == 0 && p.unseen == 0 && p.p_cam.z() > 1e-3f) {
-      const int u = static_cast<int>(std::lround(fx * p.p_cam.x() / p.p_cam.z() + cx));
-      const int v = static_cast<int>(std::lround(fx * p.p_cam.y() / p.p_cam.z() + cy));
+    if (!dynamic.empty() && p.measured == 0 && p.on_map != 0) {
+      const float inv_z = 1.0f / p.p_cam.z();
+      const int u = round_px(fx * p.p_cam.x() * inv_z + cx), v = round_px(fx * p.p_cam.y() * inv_z + cy);
       if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
     }
     bool keep = true;
@@ -313,9 +324,10 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     if (p.dynamic != 0) ++result.dynamic_points;
     p.uv_prev = {-1, -1};
     if (z <= 1e-3f) continue;
-    const float uf = fx * p.p_cam.x() / z + cx, vf = fx * p.p_cam.y() / z + cy;
+    const float inv_z = 1.0f / z;
+    const float uf = fx * p.p_cam.x() * inv_z + cx, vf = fx * p.p_cam.y() * inv_z + cy;
     p.uv_prev = {uf, vf};  // where the next frame's colour difference map samples this frame
-    const int u = static_cast<int>(std::lround(uf)), v = static_cast<int>(std::lround(vf));
+    const int u = round_px(uf), v = round_px(vf);
     if (u < 0 || v < 0 || u >= w || v >= h) continue;
     if (confident) {
       // A point stands for the surface patch its first pixel saw (z0 / f wide): drawn with that

@@ -35,7 +35,7 @@ struct FusionConfig {
   /// ... and when the colour difference map (the previous image remapped through the flow the
   /// model predicts, against the current one) is below this on the pixel (0..255 grey levels; the
   /// simulator's sensor noise is 0.8, a depth error shifts the remap and costs a few more).
-  float merge_grey_levels = 6.0f;
+  float merge_grey_levels = 4.0f;
   /// A static point tracked at least twice is kept when the measurement on its pixel disagrees on
   /// a static pixel (a stereo outlier), and replaced by the measurement when that happens this many
   /// frames in a row (a ghost the camera sees through, or something new in front of it).
@@ -64,7 +64,7 @@ struct FusionConfig {
   // Dynamics (section 3.2 (4)).
   /// A failed fusion counts as a dynamic measurement when the colour difference map (previous
   /// image remapped through the model's predicted flow, against the current image) exceeds this.
-  float dynamic_grey_levels = 6.0f;
+  float dynamic_grey_levels = 4.0f;
   int max_superpixels = 500;          ///< the paper: 500 a frame
   float dynamic_vote = 0.5f;          ///< a superpixel is dynamic when >= this share of its points are
   int superpixel_max_width = 320;     ///< superpixels are computed on the image downscaled to this width

@@ -44,12 +44,17 @@ struct ModelFrameStats {
   bool reset = false;
 };
 
-/// \brief How a measurement relates to the model point on its pixel.
-enum class Association {
-  kFuse,         ///< within the merge distance and the colour agrees: merge
-  kSeenThrough,  ///< the measurement lies more than the merge distance behind the point
-  kConflict,     ///< anything else: the point does not explain the measurement
+/// \brief How a pixel's measurement relates to the model point on that pixel.
+enum class Association : std::uint8_t {
+  kNoMeasurement = 0,  ///< no disparity (or nearer than min_depth_m)
+  kNoPoint,            ///< a measurement, and no model point on the pixel
+  kFuse,               ///< within the merge distance and the colour agrees: merge
+  kSeenThrough,        ///< the measurement lies more than the merge distance behind the point
+  kConflict,           ///< anything else: the point does not explain the measurement
 };
+
+/// \brief Nearest pixel of an image coordinate (negative for anything left of / above -0.5).
+inline int round_px(float x) { return static_cast<int>(x + 0.5f) - (x < -0.5f ? 1 : 0); }
 
 /// \brief A measurement of the current frame: the 3-D point of a pixel with a disparity.
 struct Measurement {
@@ -99,6 +104,8 @@ class GlobalModel {
   /// current image and the previous one remapped through the flow the model predicts (the point's
   /// pixel in the previous image); where that pixel is unknown, against the point's own grey.
   const cv::Mat& colour_diff() const { return colour_diff_; }
+  /// CV_8U after predict(): the Association of every pixel.
+  const cv::Mat& associations() const { return assoc_; }
   const std::vector<ModelPoint>& points() const { return points_; }
   std::size_t capacity() const { return capacity_; }
   /// CV_32S: index of the model point on each pixel after predict(), -1 none.
@@ -113,12 +120,12 @@ class GlobalModel {
  private:
   void clear();
   void build_fusion_map(const pipeline::RectifiedGeometry& g);
-  void build_colour_diff(const cv::Mat& grey);
+  void associate_pixels(const cv::Mat& grey, const cv::Mat& disparity);
 
   FusionConfig config_;
   std::vector<ModelPoint> points_;
   std::size_t capacity_ = 0;
-  cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_;
+  cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_, assoc_;
   float fx_ = 1, inv_f_ = 1, cx_ = 0, cy_ = 0, fb_ = 0;
   cv::Size size_;
   Eigen::Matrix4f T_curr_prev_ = Eigen::Matrix4f::Identity();
