@@ -51,7 +51,7 @@ struct FusionConfig {
   /// A point off the fusion map (out of the image, hidden behind a nearer point, or beaten to its
   /// pixel by a better tracked point of the same surface) is kept this many frames, then dropped:
   /// it cannot be tracked while off the map.
-  std::uint16_t max_unseen_frames = 15;
+  std::uint16_t max_unseen_frames = 5;
   /// Hard cap on model points, as a multiple of the image's pixel count (the fusion map keeps at
   /// most one point per pixel in view; the rest are recently unseen points).
   float capacity_per_pixel = 1.25f;
