@@ -16,3 +16,6 @@ sov_add_executable(sov-eval-trajectory
 sov_add_executable(sov-bench-egomotion
   SOURCES sov_bench_egomotion_main.cpp
   DEPS sov_egomotion sov_pipeline sov_eval sov_recording sov_common)
+sov_add_executable(sov-eval-fusion
+  SOURCES sov_eval_fusion_main.cpp
+  DEPS sov_fusion sov_pipeline sov_eval sov_sim sov_recording sov_common)
