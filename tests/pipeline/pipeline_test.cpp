@@ -85,9 +85,14 @@ TEST(Pipeline, RecoversAKnownConstantDisparity) {
   cv::Mat valid = inner > 0;
   EXPECT_GT(cv::countNonZero(valid), inner.total() * 0.9);
   EXPECT_NEAR(cv::mean(inner, valid)[0], shift, 0.1);
-  ASSERT_EQ(out.scene.stages_ms.size(), 2u);
-  EXPECT_EQ(out.scene.stages_ms[0].first, "rectify");
-  EXPECT_EQ(out.scene.stages_ms[1].first, "disparity");
+  // Every stage ran, in the pipeline's order; the first frame has no motion yet.
+  std::vector<std::string> names;
+  for (const auto& [name, ms] : out.scene.stages_ms) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"rectify", "disparity", "egomotion", "dynamics", "fusion"}));
+  ASSERT_TRUE(out.motion.has_value());
+  EXPECT_EQ(out.motion->source, MotionSource::kNone);
+  EXPECT_TRUE(out.T_world_cam0.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(out.fused_depth_m.size(), cv::Size(w, h));
   EXPECT_EQ(out.scene.t, 7);
 }
 

@@ -48,7 +48,7 @@ TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
     ASSERT_TRUE(f.ok()) << f.error().message;
     EXPECT_EQ(f->frame, static_cast<std::int64_t>(i));
     EXPECT_EQ(f->t, 1'000'000'000LL + static_cast<std::int64_t>(i) * 66'666'667LL);
-    ASSERT_EQ(f->stages_ms.size(), 2u);
+    ASSERT_EQ(f->stages_ms.size(), 5u);
     EXPECT_EQ(f->stages_ms[1].first, "disparity");
     EXPECT_GT(f->stages_ms[1].second, 0.0);
     const cv::Mat d =

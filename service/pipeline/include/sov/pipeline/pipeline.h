@@ -1,46 +1,60 @@
 #pragma once
 // \brief The outdoor pipeline of the paper (section 3) as a chain of budgeted stages:
-// rectify -> disparity -> (egomotion, fusion, dynamics, segmentation: later stages).
+// rectify -> disparity -> egomotion -> dynamics -> fusion (-> segmentation: later).
 // One Pipeline processes one frame at a time; the same object serves the daemon and replay.
 
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "sov/egomotion/egomotion_stage.h"
+#include "sov/fusion/fusion_stages.h"
 #include "sov/pipeline/disparity_stage.h"
-#include "sov/stage/frames.h"
 #include "sov/pipeline/rectify_stage.h"
-#include "sov/stage/stage.h"
 #include "sov/recording/calibration.h"
 #include "sov/scene/scene_frame.h"
+#include "sov/stage/frames.h"
+#include "sov/stage/stage.h"
 
 namespace sov::pipeline {
 
-/// \brief Budgets and parameters of every stage (the paper's values are the defaults).
+/// \brief Budgets and parameters of every stage (the paper's values are the defaults). The budgets
+/// share the 66 ms of a frame at 15 fps.
 struct PipelineConfig {
-  double rectify_budget_ms = 10.0;
-  double disparity_budget_ms = 70.0;
+  double rectify_budget_ms = 5.0;
+  double disparity_budget_ms = 33.0;
+  double egomotion_budget_ms = 15.0;
+  double dynamics_budget_ms = 8.0;
+  double fusion_budget_ms = 8.0;
   DisparityConfig disparity;
+  egomotion::EgomotionConfig egomotion;
+  fusion::FusionConfig fusion;
 };
 
 /// \brief What one frame produced.
 struct PipelineOutput {
   scene::SceneFrame scene;
-  DisparityFrame disparity;    ///< empty when the disparity stage did not run
+  DisparityFrame disparity;              ///< empty when the disparity stage did not run
   std::optional<MotionEstimate> motion;  ///< the egomotion stage's estimate, when it ran
   /// The camera's pose, the first frame being the world: the product of the motion estimates.
   Eigen::Isometry3d T_world_cam0 = Eigen::Isometry3d::Identity();
+  cv::Mat dynamic;        ///< CV_8U, 255 = dynamic pixel; empty when the dynamics stage did not run
   cv::Mat fused_depth_m;  ///< CV_32F, the confident fused model in this frame; empty when not run
-  std::size_t model_points = 0;  ///< points in the fused model after this frame
-  std::optional<Error> error;  ///< the first stage failure of this frame, if any
+  std::vector<fusion::SegmentationPoint> points;  ///< the segmentation set (confident + dynamic)
+  std::size_t model_points = 0;                   ///< points in the fused model after this frame
+  std::optional<Error> error;                     ///< the first stage failure of this frame, if any
 };
 
 class Pipeline {
  public:
   Pipeline(const recording::StereoCalibration& calib, const PipelineConfig& config);
 
-  /// Runs every stage on the frame. A failing stage marks the frame "fault" and the stages after it
-  /// are skipped; the result still carries the timings, so the log shows what happened.
+  /// Runs every stage on the frame. A failing stage marks the frame "fault"; the stages that need
+  /// its output are skipped (a failed egomotion gives the fusion an untrusted motion, so the model
+  /// restarts instead of fusing against a wrongly moved model). The result still carries the
+  /// timings, so the log shows what happened.
   PipelineOutput process(const StereoFrame& frame);
 
   /// Every stage, in order, for counters and health.
@@ -50,6 +64,9 @@ class Pipeline {
   StageRunner runner_;
   std::unique_ptr<RectifyStage> rectify_;
   std::unique_ptr<DisparityStage> disparity_;
+  std::unique_ptr<egomotion::EgomotionStage> egomotion_;
+  fusion::FusionStages fusion_;
+  Eigen::Isometry3d T_world_cam0_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace sov::pipeline
