@@ -328,7 +328,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     const float uf = fx * p.p_cam.x() * inv_z + cx, vf = fx * p.p_cam.y() * inv_z + cy;
     p.uv_prev = {uf, vf};  // where the next frame's colour difference map samples this frame
     const int u = round_px(uf), v = round_px(vf);
-    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    // Only what the camera sees now: a point off the fusion map is hidden behind a nearer one (or
+    // has a better point of its surface on its pixel) and would show through what stands in front.
+    if (p.on_map == 0 || u < 0 || v < 0 || u >= w || v >= h) continue;
     if (confident) {
       // A point stands for the surface patch its first pixel saw (z0 / f wide): drawn with that
       // footprint (half a pixel more for the rounding of its position), so a surface seen from
