@@ -76,6 +76,7 @@ GlobalModel::GlobalModel(const FusionConfig& config) : config_(config) {}
 
 void GlobalModel::clear() {
   points_.clear();
+  next_.clear();
   prev_grey_.release();
 }
 
@@ -93,6 +94,7 @@ Status GlobalModel::predict(const FusionInput& in) {
     capacity_ = static_cast<std::size_t>(std::max(1.0f, config_.capacity_per_pixel) *
                                          static_cast<float>(size.area()));
     points_.reserve(capacity_);
+    next_.reserve(capacity_);
     fusion_map_.create(size, CV_32SC1);
     zbuf_.create(size, CV_32FC1);
     colour_diff_.create(size, CV_32FC1);
@@ -222,7 +224,7 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   for (int v = 0; v < h; ++v) {
     const float* drow = in.disparity->disparity.ptr<float>(v);
     const std::uint8_t* grow = f.left_grey.ptr<std::uint8_t>(v);
-    const int* mrow = fusion_map_.ptr<int>(v);
+    int* mrow = fusion_map_.ptr<int>(v);
     const std::uint8_t* arow = assoc_.ptr<std::uint8_t>(v);
     const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
@@ -239,6 +241,7 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
           ++stats_.rejected_full;
           continue;
         }
+        mrow[u] = static_cast<int>(points_.size());
         points_.push_back(new_point(m, grey, dyn));
         ++stats_.added;
         continue;
@@ -278,10 +281,7 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   }
 
   // Superpixel labels hold for every point on them, measured or not; points out of view keep theirs.
-  const std::size_t n_old = points_.size();
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < n_old; ++i) {
-    ModelPoint& p = points_[i];
+  for (ModelPoint& p : points_) {
     if (!dynamic.empty() && p.measured == 0 && p.on_map != 0) {
       const float inv_z = 1.0f / p.p_cam.z();
       const int u = round_px(fx * p.p_cam.x() * inv_z + cx), v = round_px(fx * p.p_cam.y() * inv_z + cy);
@@ -304,12 +304,23 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       ++stats_.dropped_unseen;
       keep = false;
     }
-    if (keep) {
-      if (out != i) points_[out] = p;
-      ++out;
+    p.drop = keep ? 0 : 1;
+  }
+  // The survivors are stored in the order of their pixels (the points off the map after them),
+  // so that next frame's per-pixel passes walk the model nearly in memory order.
+  next_.clear();
+  for (int v = 0; v < h; ++v) {
+    const int* mrow = fusion_map_.ptr<int>(v);
+    for (int u = 0; u < w; ++u) {
+      if (mrow[u] >= 0 && points_[static_cast<std::size_t>(mrow[u])].drop == 0) {
+        next_.push_back(points_[static_cast<std::size_t>(mrow[u])]);
+      }
     }
   }
-  points_.resize(out);
+  for (const ModelPoint& p : points_) {
+    if (p.on_map == 0 && p.drop == 0) next_.push_back(p);
+  }
+  points_.swap(next_);
 
   FusedFrame result;
   result.t = f.t;

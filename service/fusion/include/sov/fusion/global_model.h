@@ -31,7 +31,7 @@ struct ModelPoint {
   std::uint8_t misses = 0;          ///< consecutive frames it did not explain its pixel's measurement
   std::uint8_t dynamic = 0;         ///< marked dynamic
   std::uint8_t measured = 0;        ///< fused with (or created from) a measurement this frame
-  std::uint8_t drop = 0;            ///< contradicted by a measurement outside the VOI this frame
+  std::uint8_t drop = 0;            ///< to be removed (contradicted by a measurement outside the VOI, soft reset)
   std::uint8_t on_map = 0;          ///< the fusion map associates it with a pixel this frame
 };
 
@@ -124,6 +124,7 @@ class GlobalModel {
 
   FusionConfig config_;
   std::vector<ModelPoint> points_;
+  std::vector<ModelPoint> next_;  ///< the survivors of a frame, in pixel order, then swapped in
   std::size_t capacity_ = 0;
   cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_, assoc_;
   float fx_ = 1, inv_f_ = 1, cx_ = 0, cy_ = 0, fb_ = 0;
