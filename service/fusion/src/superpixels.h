@@ -24,10 +24,9 @@ class GridSlic {
   void segment(const cv::Mat& grey, const cv::Mat& disparity, const SuperpixelParams& params);
 
   int count() const { return static_cast<int>(centres_.size()); }
-  /// Label of full-resolution pixel (u, v), 0..count()-1.
-  int label(int u, int v) const { return labels_.at<int>(std::min(v / scale_, labels_.rows - 1),
-                                                         std::min(u / scale_, labels_.cols - 1)); }
-  const cv::Mat& small_labels() const { return labels_; }  ///< CV_32S at the downscaled size
+  /// CV_32S labels 0..count()-1 at the downscaled size: full-resolution pixel (u, v) has the label
+  /// at (v / scale(), u / scale()).
+  const cv::Mat& small_labels() const { return labels_; }
   int scale() const { return scale_; }
 
  private:
