@@ -7,6 +7,8 @@
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -31,6 +33,43 @@ const char* source_name(pipeline::MotionSource s) {
   return "?";
 }
 
+/// Applies "name=value[,name=value...]" to the config's numeric fields (for tuning runs).
+Status apply_overrides(const std::string& text, egomotion::EgomotionConfig& c) {
+  using C = egomotion::EgomotionConfig;
+  const std::vector<std::pair<const char*, int C::*>> ints = {
+      {"bucket_px", &C::bucket_px}, {"features_per_bucket", &C::features_per_bucket},
+      {"min_feature_distance_px", &C::min_feature_distance_px}, {"max_disparity_px", &C::max_disparity_px},
+      {"stereo_patch_radius", &C::stereo_patch_radius}, {"klt_window_px", &C::klt_window_px},
+      {"klt_levels", &C::klt_levels}, {"ransac_iterations", &C::ransac_iterations},
+      {"gn_iterations", &C::gn_iterations}, {"min_inliers", &C::min_inliers}, {"good_inliers", &C::good_inliers},
+      {"max_reference_age", &C::max_reference_age}};
+  const std::vector<std::pair<const char*, double C::*>> doubles = {
+      {"corner_quality", &C::corner_quality}, {"min_corner_gradient", &C::min_corner_gradient},
+      {"min_disparity_px", &C::min_disparity_px}, {"stereo_uniqueness", &C::stereo_uniqueness},
+      {"fb_check_px", &C::fb_check_px}, {"inlier_threshold_px", &C::inlier_threshold_px},
+      {"huber_px", &C::huber_px}, {"center_weight_offset", &C::center_weight_offset},
+      {"gyro_prior_rad_per_px", &C::gyro_prior_rad_per_px}, {"min_inlier_ratio", &C::min_inlier_ratio},
+      {"max_rms_px", &C::max_rms_px}, {"max_gyro_disagreement_rad", &C::max_gyro_disagreement_rad},
+      {"gyro_bias_rate", &C::gyro_bias_rate}, {"fallback_confidence", &C::fallback_confidence}};
+  std::stringstream items(text);
+  for (std::string item; std::getline(items, item, ',');) {
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    if (eq == std::string::npos) return make_error(ErrorCode::kInvalidInput, "--set: '" + item + "' is not name=value");
+    std::istringstream vs(item.substr(eq + 1));
+    double v = 0;
+    if (!(vs >> v) || !vs.eof()) return make_error(ErrorCode::kInvalidInput, "--set: bad value in '" + item + "'");
+    bool found = false;
+    for (const auto& [n, m] : ints)
+      if (name == n) c.*m = static_cast<int>(v), found = true;
+    for (const auto& [n, m] : doubles)
+      if (name == n) c.*m = v, found = true;
+    if (name == "two_view_refinement") c.two_view_refinement = v != 0, found = true;
+    if (!found) return make_error(ErrorCode::kInvalidInput, "--set: unknown parameter '" + name + "'");
+  }
+  return egomotion::validate_config(c);
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -50,8 +89,8 @@ double process_cpu_ms() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser p("sov-bench-egomotion", "REC [--trajectory OUT] [--frames N] [--no-imu]",
-                "Runs the egomotion stage (default config) over recording REC, frame by frame with the\n"
+  cli::Parser p("sov-bench-egomotion", "REC [--trajectory OUT] [--frames N] [--no-imu] [--threads N] [--set NAME=V,...]",
+                "Runs the egomotion stage (default config unless --set) over recording REC, frame by frame with the\n"
                 "IMU samples since the previous frame, and prints the median and 95th percentile time a\n"
                 "frame (the stage alone), the count of each motion source and, with ground truth, the\n"
                 "trajectory errors. --trajectory writes the trajectory (TUM, FORMATS.md).");
@@ -59,6 +98,7 @@ int main(int argc, char** argv) {
   p.add_option("--trajectory", "OUT", "write the trajectory T_world_cam0 (TUM) to OUT");
   p.add_option("--frames", "N", "the first N frames only");
   p.add_switch("--no-imu", "ignore the IMU (vision only)");
+  p.add_option("--set", "NAME=V[,...]", "override EgomotionConfig fields (egomotion_stage.h), e.g. klt_window_px=15");
   p.add_option("--threads", "N", "OpenCV worker threads (cv::setNumThreads; default: OpenCV's choice)");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   auto frames_opt = p.int_value("--frames", 1, 10'000'000);
@@ -80,7 +120,14 @@ int main(int argc, char** argv) {
   const recording::StereoCalibration& calib = rec->calibration();
   pipeline::RectifyStage rectify(calib, 1000.0);
   const auto T_imu_cam0 = p.has("--no-imu") ? std::nullopt : calib.T_imu_cam0;
-  egomotion::EgomotionStage stage(egomotion::EgomotionConfig{}, T_imu_cam0, 15.0);
+  egomotion::EgomotionConfig config;
+  if (auto set = p.value("--set")) {
+    if (auto s = apply_overrides(*set, config); !s) {
+      std::cerr << "sov-bench-egomotion: " << s.error().message << "\n";
+      return cli::kUsageExit;
+    }
+  }
+  egomotion::EgomotionStage stage(config, T_imu_cam0, 15.0);
 
   std::size_t n = rec->frame_count();
   if (*frames_opt) n = std::min<std::size_t>(n, static_cast<std::size_t>(**frames_opt));
@@ -132,6 +179,10 @@ int main(int argc, char** argv) {
   std::cout << "sources";
   for (const auto& [s, c] : sources) std::cout << " " << source_name(s) << "=" << c;
   std::cout << "\nmean confidence " << (n ? confidence_sum / static_cast<double>(n) : 0.0) << "\n";
+  if (T_imu_cam0) {
+    const Eigen::Vector3d b = stage.gyro_bias();
+    std::cout << "gyro bias estimate (IMU frame, rad/s) " << b.x() << " " << b.y() << " " << b.z() << "\n";
+  }
   if (auto out = p.value("--trajectory")) {
     if (auto s = eval::write_tum_trajectory(*out, trajectory.poses()); !s) {
       std::cerr << "sov-bench-egomotion: " << s.error().message << "\n";

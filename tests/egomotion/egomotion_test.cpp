@@ -2,6 +2,8 @@
 // blanked frames and the recovery after them, first frame, bad input, and the KITTI odometry clip.
 
 #include <cmath>
+#include <map>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -22,32 +24,36 @@ using pipeline::MotionEstimate;
 using pipeline::MotionSource;
 using pipeline::RectifiedFrame;
 
-/// One simulated walk for the whole suite: rendering is the slow part, under ASan especially.
-/// 640x360 (f = 350 px) keeps it short; the targets are for 1280x720, where errors are smaller.
+/// How a frame is spoilt: uniform grey images, or a fast head turn's motion blur.
+enum class Spoil { kBlank, kMotionBlur };
+
+/// A simulated walk of `frames` frames, written once a process: rendering is the slow part, under
+/// ASan especially. 640x360 (f = 350 px) keeps it short; the targets are for 1280x720, where
+/// errors are smaller.
+const recording::RecordingReader* walk(int frames) {
+  static test::TempDir dir;
+  static std::map<int, recording::RecordingReader> walks;
+  if (auto it = walks.find(frames); it != walks.end()) return &it->second;
+  sim::SimOptions o;
+  o.scenario = "street";
+  o.seed = 3;
+  o.frames = frames;
+  o.width = 640;
+  o.height = 360;
+  o.out = dir.path() / ("walk" + std::to_string(frames));
+  if (!sim::write_recording(o).ok()) return nullptr;
+  auto rec = recording::RecordingReader::open(o.out);
+  if (!rec.ok()) return nullptr;
+  return &walks.emplace(frames, std::move(*rec)).first->second;
+}
+
 class SimWalk : public ::testing::Test {
  protected:
   static constexpr int kFrames = 10;
 
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir();
-    sim::SimOptions o;
-    o.scenario = "street";
-    o.seed = 3;
-    o.frames = kFrames;
-    o.width = 640;
-    o.height = 360;
-    o.out = dir_->path() / "rec";
-    ASSERT_TRUE(sim::write_recording(o).ok());
-    auto rec = recording::RecordingReader::open(o.out);
-    ASSERT_TRUE(rec.ok()) << rec.error().message;
-    rec_ = new recording::RecordingReader(std::move(*rec));
-  }
-  static void TearDownTestSuite() {
-    delete rec_;
-    delete dir_;
-    rec_ = nullptr;
-    dir_ = nullptr;
-  }
+  static void SetUpTestSuite() { rec_ = walk(kFrames); }
+
+  void SetUp() override { ASSERT_NE(rec_, nullptr) << "the simulated walk could not be written"; }
 
   /// The rectified frame i of the walk, as RectifyStage hands it on for a rectified rig.
   static RectifiedFrame frame(std::size_t i) {
@@ -87,18 +93,24 @@ class SimWalk : public ::testing::Test {
   struct Run {
     std::vector<MotionEstimate> estimates;
     eval::TrajectoryMetrics metrics;
+    Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  ///< the stage's estimate at the end
   };
-  /// Runs the stage over the walk; `blank(i)` frames get uniform grey images.
-  template <typename Blank>
-  static Run run(bool with_imu, Blank blank) {
+  /// Runs the stage over the walk; `spoilt(i)` frames get uniform grey images or a motion blur.
+  template <typename Spoilt>
+  static Run run(bool with_imu, Spoilt spoilt, Spoil how = Spoil::kBlank) {
     EgomotionStage stage(EgomotionConfig{}, with_imu ? rec_->calibration().T_imu_cam0 : std::nullopt, 15.0);
     Run r;
     eval::TrajectoryAccumulator trajectory;
     for (std::size_t i = 0; i < rec_->frame_count(); ++i) {
       RectifiedFrame f = frame(i);
-      if (blank(i)) {
+      if (spoilt(i) && how == Spoil::kBlank) {
         f.left_grey = cv::Mat(f.left_grey.size(), CV_8UC1, cv::Scalar(128));
         f.right_grey = f.left_grey.clone();
+      } else if (spoilt(i)) {
+        // A fast head turn's blur: 60 px horizontal smear (~0.17 rad in 1/60 s exposure at f = 350 px).
+        const cv::Mat kernel = cv::Mat::ones(1, 61, CV_32F) / 61.0;
+        cv::filter2D(f.left_grey, f.left_grey, -1, kernel);
+        cv::filter2D(f.right_grey, f.right_grey, -1, kernel);
       }
       const TimestampNs from = i == 0 ? f.t - 1'000'000'000 : rec_->frame(i - 1).t;
       const std::vector<recording::ImuSample> imu = imu_between(from, f.t);
@@ -111,6 +123,7 @@ class SimWalk : public ::testing::Test {
     auto m = eval::compare_trajectories(trajectory.poses(), eval::to_timed_poses(rec_->gt_poses()));
     EXPECT_TRUE(m.ok());
     if (m.ok()) r.metrics = *m;
+    r.gyro_bias = stage.gyro_bias();
     return r;
   }
 
@@ -118,11 +131,15 @@ class SimWalk : public ::testing::Test {
     return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180.0 / M_PI;
   }
 
-  static test::TempDir* dir_;
-  static recording::RecordingReader* rec_;
+  static const recording::RecordingReader* rec_;
 };
-test::TempDir* SimWalk::dir_ = nullptr;
-recording::RecordingReader* SimWalk::rec_ = nullptr;
+const recording::RecordingReader* SimWalk::rec_ = nullptr;
+
+/// Two frames are enough for the tests of the interface.
+class SimPair : public SimWalk {
+ protected:
+  static void SetUpTestSuite() { rec_ = walk(2); }
+};
 
 // The target is 5 cm over 30 frames (2 s, ~2.6 m) at 1280x720; over 10 frames at half the
 // resolution, a third of the time and twice the pixel size, the same 5 cm with margin must hold
@@ -130,7 +147,7 @@ recording::RecordingReader* SimWalk::rec_ = nullptr;
 constexpr double kMaxPositionErrorM = 0.02;
 constexpr double kMaxRotationErrorDeg = 0.5;
 
-TEST_F(SimWalk, FirstFrameIsTheIdentityWithoutSource) {
+TEST_F(SimPair, FirstFrameIsTheIdentityWithoutSource) {
   EgomotionStage stage(EgomotionConfig{}, rec_->calibration().T_imu_cam0, 15.0);
   EXPECT_EQ(stage.name(), "egomotion");
   const RectifiedFrame f = frame(0);
@@ -155,6 +172,12 @@ TEST_F(SimWalk, TracksTheExactMotionWithTheGyro) {
   EXPECT_EQ(r.metrics.matched_frames, kFrames);
   EXPECT_LT(r.metrics.max_position_error_m, kMaxPositionErrorM);
   EXPECT_LT(r.metrics.max_rotation_error_deg, kMaxRotationErrorDeg);
+
+  // The gyro bias is learnt from vision: nine updates at a gain of 0.1 close 61 % of the gap,
+  // vision's rotation noise blurs the rest.
+  const Eigen::Vector3d truth = sim::ImuModel::for_seed(3).gyro_bias;
+  EXPECT_LT((r.gyro_bias - truth).norm(), 0.6 * truth.norm())
+      << "estimate " << r.gyro_bias.transpose() << " truth " << truth.transpose();
 }
 
 TEST_F(SimWalk, TracksTheExactMotionWithoutAnImu) {
@@ -166,9 +189,11 @@ TEST_F(SimWalk, TracksTheExactMotionWithoutAnImu) {
   EXPECT_LT(r.metrics.max_rotation_error_deg, kMaxRotationErrorDeg);
 }
 
-TEST_F(SimWalk, GyroCarriesTheRotationThroughBlankedFramesThenVisionRecovers) {
-  auto blanked = [](std::size_t i) { return i >= 4 && i <= 6; };
-  const Run r = run(true, blanked);
+class SimWalkSpoilt : public SimWalk, public ::testing::WithParamInterface<Spoil> {};
+
+TEST_P(SimWalkSpoilt, GyroCarriesTheRotationThroughSpoiltFramesThenVisionRecovers) {
+  auto spoilt = [](std::size_t i) { return i >= 4 && i <= 6; };
+  const Run r = run(true, spoilt, GetParam());
   ASSERT_EQ(r.estimates.size(), static_cast<std::size_t>(kFrames));
   for (std::size_t i = 4; i <= 6; ++i) {
     const MotionEstimate& e = r.estimates[i];
@@ -191,6 +216,8 @@ TEST_F(SimWalk, GyroCarriesTheRotationThroughBlankedFramesThenVisionRecovers) {
   EXPECT_LT(r.metrics.end_error_m, kMaxPositionErrorM);
 }
 
+INSTANTIATE_TEST_SUITE_P(BlankAndBlur, SimWalkSpoilt, ::testing::Values(Spoil::kBlank, Spoil::kMotionBlur));
+
 TEST_F(SimWalk, WithoutAnImuBlankedFramesHaveNoEstimate) {
   const Run r = run(false, [](std::size_t i) { return i == 5; });
   ASSERT_EQ(r.estimates.size(), static_cast<std::size_t>(kFrames));
@@ -200,7 +227,7 @@ TEST_F(SimWalk, WithoutAnImuBlankedFramesHaveNoEstimate) {
   EXPECT_LT(r.metrics.end_error_m, kMaxPositionErrorM);
 }
 
-TEST_F(SimWalk, BadInputIsAnError) {
+TEST_F(SimPair, BadInputIsAnError) {
   EgomotionStage stage(EgomotionConfig{}, std::nullopt, 15.0);
   EXPECT_EQ(stage.process({nullptr, nullptr}).error().code, ErrorCode::kInvalidInput);
 
@@ -233,13 +260,22 @@ TEST_F(SimWalk, BadInputIsAnError) {
   EXPECT_EQ(bad_stage.process({&f0, nullptr}).error().code, ErrorCode::kInvalidInput);
 }
 
-TEST_F(SimWalk, ResetStartsOver) {
+TEST_F(SimPair, ResetStartsOver) {
   EgomotionStage stage(EgomotionConfig{}, std::nullopt, 15.0);
   const RectifiedFrame f0 = frame(0), f1 = frame(1);
   ASSERT_TRUE(stage.process({&f0, nullptr}).ok());
   ASSERT_TRUE(stage.process({&f1, nullptr}).ok());
   stage.reset();
   auto est = stage.process({&f0, nullptr});  // an earlier timestamp is a first frame again
+  ASSERT_TRUE(est.ok()) << est.error().message;
+  EXPECT_EQ(est->source, MotionSource::kNone);
+
+  // Another image size (a camera mode change) starts over too.
+  RectifiedFrame small = frame(1);
+  cv::resize(small.left_grey, small.left_grey, cv::Size(320, 180));
+  cv::resize(small.right_grey, small.right_grey, cv::Size(320, 180));
+  small.geometry = {small.geometry.f_px / 2, 160, 90, small.geometry.baseline_m, cv::Size(320, 180)};
+  est = stage.process({&small, nullptr});
   ASSERT_TRUE(est.ok()) << est.error().message;
   EXPECT_EQ(est->source, MotionSource::kNone);
 }

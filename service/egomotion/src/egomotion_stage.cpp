@@ -36,6 +36,26 @@ Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s) {
   return out;
 }
 
+/// Bounded memory and spread: tracks that crowd into a bucket (converging flow) beyond twice its
+/// share are dropped, first come first kept (the older, longer tracks come first).
+void cap_per_bucket(std::vector<cv::Point2f>& points, std::vector<float>& ur, cv::Size size, int bucket_px,
+                    int per_bucket) {
+  const int cols = (size.width + bucket_px - 1) / bucket_px;
+  const int rows = (size.height + bucket_px - 1) / bucket_px;
+  std::vector<int> count(static_cast<std::size_t>(cols * rows), 0);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const int bx = std::clamp(static_cast<int>(points[i].x) / bucket_px, 0, cols - 1);
+    const int by = std::clamp(static_cast<int>(points[i].y) / bucket_px, 0, rows - 1);
+    if (++count[static_cast<std::size_t>(by * cols + bx)] > 2 * per_bucket) continue;
+    points[n] = points[i];
+    ur[n] = ur[i];
+    ++n;
+  }
+  points.resize(n);
+  ur.resize(n);
+}
+
 Eigen::Vector3d triangulate(const cv::Point2f& l, float ur, const StereoCamera& cam) {
   const double z = cam.f * cam.b / (static_cast<double>(l.x) - ur);
   return {(l.x - cam.cx) * z / cam.f, (l.y - cam.cy) * z / cam.f, z};
@@ -97,6 +117,7 @@ struct EgomotionStage::State {
   std::optional<recording::ImuSample> last_imu;
   std::vector<cv::Mat> spare_pyramid;
   detail::Workspace workspace;
+  cv::Size frame_size;
   int consecutive_fallbacks = 0;
   std::mt19937 rng{kRansacSeed};
 };
@@ -120,6 +141,16 @@ Eigen::Vector3d EgomotionStage::gyro_bias() const { return state_->gyro_bias; }
 void EgomotionStage::reset() { state_ = std::make_unique<State>(); }
 
 Result<MotionEstimate> EgomotionStage::process(const EgomotionInput& in) {
+  // OpenCV reports what it cannot do by throwing; nothing may cross the component boundary.
+  try {
+    return process_frame(in);
+  } catch (const cv::Exception& e) {
+    reset();  // the state may be half updated
+    return make_error(ErrorCode::kInternal, std::string("egomotion: OpenCV: ") + e.what());
+  }
+}
+
+Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
   if (!config_status_) return config_status_.error();
   if (!in.frame) return invalid("no frame").error();
   const pipeline::RectifiedFrame& frame = *in.frame;
@@ -134,8 +165,9 @@ Result<MotionEstimate> EgomotionStage::process(const EgomotionInput& in) {
   if (left.cols < 4 * margin + 16 || left.rows < 4 * margin + 16) return invalid("images too small").error();
   if (!(g.f_px > 0) || !(g.baseline_m > 0) || !std::isfinite(g.cx) || !std::isfinite(g.cy))
     return invalid("geometry needs f_px > 0, baseline_m > 0 and a finite principal point").error();
+  if (state_->started && frame.t <= state_->prev_t) return invalid("timestamps must increase").error();
+  if (state_->started && state_->frame_size != left.size()) reset();  // another camera mode: start over
   State& s = *state_;
-  if (s.started && frame.t <= s.prev_t) return invalid("timestamps must increase").error();
 
   const StereoCamera cam{g.f_px, g.cx, g.cy, g.baseline_m};
   const cv::Size win(config_.klt_window_px, config_.klt_window_px);
@@ -165,6 +197,7 @@ Result<MotionEstimate> EgomotionStage::process(const EgomotionInput& in) {
   // Makes the current frame the reference: `kept` features (already stereo-matched, with their
   // points) plus new corners in the buckets they leave empty.
   auto new_reference = [&](std::vector<cv::Point2f> kept, std::vector<float> kept_ur) {
+    cap_per_bucket(kept, kept_ur, left.size(), config_.bucket_px, config_.features_per_bucket);
     std::vector<cv::Point2f> fresh = detail::detect_bucketed(left.size(), half_deriv, kept, config_, margin, s.workspace);
     const std::vector<float> ur = detail::match_stereo(pyramid, left, right, fresh, config_, s.workspace);
     for (std::size_t i = 0; i < fresh.size(); ++i) {
@@ -188,6 +221,7 @@ Result<MotionEstimate> EgomotionStage::process(const EgomotionInput& in) {
   if (!s.started) {
     new_reference({}, {});
     s.started = true;
+    s.frame_size = left.size();
     s.prev_t = frame.t;
     remember_imu();
     out.features = static_cast<int>(s.ref.points.size());

@@ -95,7 +95,8 @@ class EgomotionStage final : public pipeline::Stage<EgomotionInput, pipeline::Mo
 
   /// The first frame gives the identity with source kNone. Errors: no frame, empty or non-8-bit
   /// grey images, image sizes that differ from each other or the geometry, a bad geometry,
-  /// timestamps that do not increase, an invalid config.
+  /// timestamps that do not increase, an invalid config (kInvalidInput); an OpenCV failure
+  /// (kInternal, the stage starts over). A change of image size starts over with a first frame.
   Result<pipeline::MotionEstimate> process(const EgomotionInput& in) override;
 
   /// The current gyro bias estimate (IMU frame, rad/s); zero without an IMU.
@@ -105,6 +106,8 @@ class EgomotionStage final : public pipeline::Stage<EgomotionInput, pipeline::Mo
 
  private:
   struct State;
+  Result<pipeline::MotionEstimate> process_frame(const EgomotionInput& in);
+
   EgomotionConfig config_;
   Status config_status_;
   std::optional<Eigen::Matrix3d> R_imu_cam0_;
