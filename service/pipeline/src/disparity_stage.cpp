@@ -1,7 +1,6 @@
 #include "sov/pipeline/disparity_stage.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <vector>
 
