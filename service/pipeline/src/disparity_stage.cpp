@@ -123,7 +123,7 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
     out.geometry = in.geometry;
     out.disparity =
         config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
-    if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, ge_, gg_);
+    if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, refine_work_);
     if (config_.fill_max_gap_px > 0)
       fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
     return out;
@@ -185,14 +185,14 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
 }
 
 void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& ge, cv::Mat& gg) {
+                     cv::Mat& work) {
   CV_Assert(disparity.type() == CV_32FC1 && left_grey.type() == CV_8UC1 && right_grey.type() == CV_8UC1);
   CV_Assert(disparity.size() == left_grey.size() && left_grey.size() == right_grey.size());
   const int w = disparity.cols, h = disparity.rows;
   if (w < 3) return;
   // Reused between frames of one size: fresh large buffers cost a page fault per 4 KiB each frame.
-  ge.create(h, w, CV_32FC1);
-  gg.create(h, w, CV_32FC1);
+  // Channels: g * e and g * g, box-filtered in one pass.
+  work.create(h, w, CV_32FC2);
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     std::vector<float> warped(static_cast<std::size_t>(w));
     for (int v = rows.start; v < rows.end; ++v) {
@@ -210,31 +210,29 @@ void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat
       // Per pixel: g = dR/du of the warped image (central difference), e = warped - left. With
       // d = d0 + delta, R(u - d) ~ warped - delta * g, so the least-squares delta over a box is
       // sum(g e) / sum(g g).
-      float* pge = ge.ptr<float>(v);
-      float* pgg = gg.ptr<float>(v);
+      float* pw = work.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
         const float g = 0.5f * (warped[static_cast<std::size_t>(std::min(u + 1, w - 1))] -
                                 warped[static_cast<std::size_t>(std::max(u - 1, 0))]);
         const float e = warped[static_cast<std::size_t>(u)] - static_cast<float>(l[u]);
-        pge[u] = g * e;
-        pgg[u] = g * g;
+        pw[2 * u] = g * e;
+        pw[2 * u + 1] = g * g;
       }
     }
   });
   const cv::Size box(window | 1, window | 1);
-  cv::boxFilter(ge, ge, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
-  cv::boxFilter(gg, gg, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  cv::boxFilter(work, work, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
   // Texture: a mean squared gradient of at least 1 grey level per pixel over the box.
   const auto min_gg = static_cast<float>(box.area());
   constexpr float kMaxStepPx = 0.5f;  // sub-pixel correction only (file comment of the header)
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* d = disparity.ptr<float>(v);
-      const float* num = ge.ptr<float>(v);
-      const float* den = gg.ptr<float>(v);
+      const float* sums = work.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
-        const float delta = num[u] / std::max(den[u], min_gg);
-        const bool take = (d[u] > 0.0f) & (den[u] >= min_gg) & (std::fabs(delta) <= kMaxStepPx);
+        const float num = sums[2 * u], den = sums[2 * u + 1];
+        const float delta = num / std::max(den, min_gg);
+        const bool take = (d[u] > 0.0f) & (den >= min_gg) & (std::fabs(delta) <= kMaxStepPx);
         d[u] = take ? std::max(d[u] + delta, 0.0f) : d[u];
       }
     }
@@ -243,19 +241,22 @@ void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat
 
 void fill_small_row_gaps(cv::Mat& disparity, int max_gap, float max_step) {
   CV_Assert(disparity.type() == CV_32FC1);
-  for (int v = 0; v < disparity.rows; ++v) {
-    float* row = disparity.ptr<float>(v);
-    int last_valid = -1;
-    for (int u = 0; u < disparity.cols; ++u) {
-      if (!(row[u] > 0.0f)) continue;
-      const int gap = u - last_valid - 1;
-      if (last_valid >= 0 && gap > 0 && gap <= max_gap && std::fabs(row[u] - row[last_valid]) <= max_step) {
-        const float a = row[last_valid], b = row[u];
-        for (int k = 1; k <= gap; ++k) row[last_valid + k] = a + (b - a) * static_cast<float>(k) / (gap + 1);
+  cv::parallel_for_(cv::Range(0, disparity.rows), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      float* row = disparity.ptr<float>(v);
+      int last_valid = -1;
+      for (int u = 0; u < disparity.cols; ++u) {
+        if (!(row[u] > 0.0f)) continue;
+        const int gap = u - last_valid - 1;
+        if (last_valid >= 0 && gap > 0 && gap <= max_gap && std::fabs(row[u] - row[last_valid]) <= max_step) {
+          const float a = row[last_valid], b = row[u];
+          for (int k = 1; k <= gap; ++k)
+            row[last_valid + k] = a + (b - a) * static_cast<float>(k) / (gap + 1);
+        }
+        last_valid = u;
       }
-      last_valid = u;
     }
-  }
+  });
 }
 
 cv::Mat encode_disparity_u16(const cv::Mat& disparity_f32) {
