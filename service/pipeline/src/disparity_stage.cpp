@@ -123,7 +123,8 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
     out.geometry = in.geometry;
     out.disparity =
         config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
-    if (config_.refine_window > 0) refine_subpixel(out.disparity, l, r, config_.refine_window, refine_work_);
+    if (config_.refine_window > 0)
+      refine_subpixel(out.disparity, l, r, config_.refine_window, refine_work_, refine_sums_);
     if (config_.fill_max_gap_px > 0)
       fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
     return out;
@@ -185,7 +186,7 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
 }
 
 void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& work) {
+                     cv::Mat& work, cv::Mat& sums) {
   CV_Assert(disparity.type() == CV_32FC1 && left_grey.type() == CV_8UC1 && right_grey.type() == CV_8UC1);
   CV_Assert(disparity.size() == left_grey.size() && left_grey.size() == right_grey.size());
   const int w = disparity.cols, h = disparity.rows;
@@ -221,16 +222,17 @@ void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat
     }
   });
   const cv::Size box(window | 1, window | 1);
-  cv::boxFilter(work, work, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  // Not in place: OpenCV would copy the source into a fresh temporary every frame.
+  cv::boxFilter(work, sums, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
   // Texture: a mean squared gradient of at least 1 grey level per pixel over the box.
   const auto min_gg = static_cast<float>(box.area());
   constexpr float kMaxStepPx = 0.5f;  // sub-pixel correction only (file comment of the header)
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* d = disparity.ptr<float>(v);
-      const float* sums = work.ptr<float>(v);
+      const float* sum = sums.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
-        const float num = sums[2 * u], den = sums[2 * u + 1];
+        const float num = sum[2 * u], den = sum[2 * u + 1];
         const float delta = num / std::max(den, min_gg);
         const bool take = (d[u] > 0.0f) & (den >= min_gg) & (std::fabs(delta) <= kMaxStepPx);
         d[u] = take ? std::max(d[u] + delta, 0.0f) : d[u];

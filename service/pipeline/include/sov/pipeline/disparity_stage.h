@@ -90,7 +90,8 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, refine_work_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, refine_work_,
+      refine_sums_;
 };
 
 // The helpers below check their arguments' types and sizes with CV_Assert (a programming error:
@@ -103,10 +104,10 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
                               const cv::Mat& guide_full);
 
 /// \brief One Lucas-Kanade step on the disparity (CV_32F, <= 0 = none) of a grey pair (see the
-/// file comment), in place; `window` is the box side in pixels; `work` is a work buffer (kept by the
-/// caller so that frames of one size reuse it).
+/// file comment), in place; `window` is the box side in pixels; `work` and `sums` are work buffers
+/// (kept by the caller so that frames of one size reuse them).
 void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& work);
+                     cv::Mat& work, cv::Mat& sums);
 
 /// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
 /// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
