@@ -13,10 +13,12 @@
 // ~5 px into the band it occludes (the safe side for obstacle detection).
 //
 // Why: on 1280x720 this cuts the cost volume by 8 against a full-resolution match of the same depth
-// range. Measured (2 shared cores; sov-bench-disparity on `sov-sim --scenario street`): ~23 ms median
-// against ~105 ms for the full-resolution SGBM_3WAY in the same run, ~40 ms against ~195 ms process
-// CPU time. KITTI D1-all (2015/000000, 000001, 2012/000000, 000070): 7.14/4.84/1.57/6.33 % against
-// 6.91/5.33/1.93/6.84 % at full resolution; simulated street D1 9.4 % against 17.6 %.
+// range. Measured on the 2-core dev VM while it was idle (sov-bench-disparity --compare-full on 30
+// frames of `sov-sim --scenario street`): median 27.8 ms (p95 32.7 ms) against 130 ms for the
+// full-resolution SGBM_3WAY in the same run; process CPU time 47 ms against 223 ms (so on a loaded
+// machine the wall time nears 47 ms). KITTI D1-all (2015/000000, 000001, 2012/000000, 000070):
+// 7.14/4.84/1.57/6.33 % against 6.91/5.33/1.93/6.84 % at full resolution; simulated street D1
+// 9.4 % against 17.6 %.
 //
 // Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
 // at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
