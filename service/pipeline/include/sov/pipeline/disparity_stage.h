@@ -13,10 +13,12 @@
 // ~5 px into the band it occludes (the safe side for obstacle detection).
 //
 // Why: on 1280x720 this cuts the cost volume by 8 against a full-resolution match of the same depth
-// range. Measured (2 shared cores; sov-bench-disparity on `sov-sim --scenario street`): ~23 ms median
-// against ~105 ms for the full-resolution SGBM_3WAY in the same run, ~40 ms against ~195 ms process
-// CPU time. KITTI D1-all (2015/000000, 000001, 2012/000000, 000070): 7.14/4.84/1.57/6.33 % against
-// 6.91/5.33/1.93/6.84 % at full resolution; simulated street D1 9.4 % against 17.6 %.
+// range. Measured on the 2-core dev VM while it was idle (sov-bench-disparity --compare-full on 30
+// frames of `sov-sim --scenario street`): median 27.8 ms (p95 32.7 ms) against 130 ms for the
+// full-resolution SGBM_3WAY in the same run; process CPU time 47 ms against 223 ms (so on a loaded
+// machine the wall time nears 47 ms). KITTI D1-all (2015/000000, 000001, 2012/000000, 000070):
+// 7.14/4.84/1.57/6.33 % against 6.91/5.33/1.93/6.84 % at full resolution; simulated street D1
+// 9.4 % against 17.6 %.
 //
 // Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
 // at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
@@ -90,7 +92,8 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, ge_, gg_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, refine_work_,
+      refine_sums_;
 };
 
 // The helpers below check their arguments' types and sizes with CV_Assert (a programming error:
@@ -103,10 +106,10 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
                               const cv::Mat& guide_full);
 
 /// \brief One Lucas-Kanade step on the disparity (CV_32F, <= 0 = none) of a grey pair (see the
-/// file comment), in place; `window` is the box side in pixels; ge and gg are work buffers (kept by
-/// the caller so that frames of one size reuse them).
+/// file comment), in place; `window` is the box side in pixels; `work` and `sums` are work buffers
+/// (kept by the caller so that frames of one size reuse them).
 void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& ge, cv::Mat& gg);
+                     cv::Mat& work, cv::Mat& sums);
 
 /// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
 /// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
