@@ -224,7 +224,7 @@ TEST(SovdReplay, WritesOneTumLinePerFrameWithTheFirstFrameAsTheWorld) {
     EXPECT_EQ(t, std::to_string(ns / 1'000'000'000) + "." + std::to_string(ns % 1'000'000'000 + 1'000'000'000).substr(1));
     EXPECT_NEAR(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6], 1.0, 1e-6) << "a unit quaternion";
     if (i == 0) {
-      EXPECT_EQ(lines[0].substr(t.size()), " 0.000000 0.000000 0.000000 0.000000000 0.000000000 0.000000000 1.000000000");
+      EXPECT_EQ(lines[0].substr(t.size()), " 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 1.000000000");
     }
   }
 }

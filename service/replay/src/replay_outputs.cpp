@@ -1,9 +1,9 @@
 #include "replay_outputs.h"
 
-#include <cstdio>
 
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/recording/recording.h"
+#include "sov/recording/tum_trajectory.h"
 
 namespace sov::replay {
 namespace fs = std::filesystem;
@@ -76,7 +76,7 @@ Status ReplayOutputs::add_fused_depth(TimestampNs t, const cv::Mat& depth_m) {
 
 Status ReplayOutputs::add_pose(TimestampNs t, const Eigen::Isometry3d& T_world_cam0) {
   if (!trajectory_) return {};
-  return write_line(*trajectory_, tum_line(t, T_world_cam0));
+  return write_line(*trajectory_, recording::format_tum_line({t, T_world_cam0}));
 }
 
 Status ReplayOutputs::commit() {
@@ -101,16 +101,5 @@ cv::Mat encode_depth_mm_u16(const cv::Mat& depth_m) {
   return out;
 }
 
-std::string tum_line(TimestampNs t, const Eigen::Isometry3d& T_world_cam0) {
-  const Eigen::Quaterniond q(T_world_cam0.rotation());
-  const Eigen::Vector3d p = T_world_cam0.translation();
-  // Seconds printed from the integer nanoseconds: a double would round them at 1e9 s.
-  const TimestampNs abs_t = t < 0 ? -t : t;
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%s%lld.%09lld %.6f %.6f %.6f %.9f %.9f %.9f %.9f", t < 0 ? "-" : "",
-                static_cast<long long>(abs_t / 1'000'000'000), static_cast<long long>(abs_t % 1'000'000'000),
-                p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
-  return buf;
-}
 
 }  // namespace sov::replay

@@ -65,7 +65,4 @@ class ReplayOutputs {
 /// beyond 65.535 m.
 cv::Mat encode_depth_mm_u16(const cv::Mat& depth_m);
 
-/// One TUM line: `t tx ty tz qx qy qz qw`, t in seconds.
-std::string tum_line(TimestampNs t, const Eigen::Isometry3d& T_world_cam0);
-
 }  // namespace sov::replay

@@ -10,22 +10,14 @@
 #include "sov/common/result.h"
 #include "sov/common/time.h"
 #include "sov/recording/recording.h"
+#include "sov/recording/tum_trajectory.h"
 
 namespace sov::eval {
 
-/// \brief A pose T_world_cam0 at a time.
-struct TimedPose {
-  TimestampNs t = 0;
-  Eigen::Isometry3d T_world_cam0 = Eigen::Isometry3d::Identity();
-};
-
-/// \brief Reads a TUM trajectory: lines "t tx ty tz qx qy qz qw", t in seconds; '#' lines and
-/// blank lines are skipped. The error names the file and line (bad numbers, a non-unit
-/// quaternion, timestamps that do not increase).
-Result<std::vector<TimedPose>> read_tum_trajectory(const std::filesystem::path& file);
-
-/// \brief Writes a TUM trajectory atomically (nanosecond-exact seconds, 9 decimals).
-Status write_tum_trajectory(const std::filesystem::path& file, const std::vector<TimedPose>& poses);
+// The trajectory file format lives with the other formats (sov/recording/tum_trajectory.h).
+using recording::read_tum_trajectory;
+using recording::TimedPose;
+using recording::write_tum_trajectory;
 
 /// \brief The running product of frame-to-frame motions: T_world_curr = T_world_prev *
 /// T_curr_prev^-1, the first frame being the world.
