@@ -20,17 +20,20 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   const std::vector<ModelPoint>& pts = model.points();
   const cv::Mat& map = model.fusion_map();
   const cv::Mat& cdiff = model.colour_diff();
+  // Candidates and voters are per model pixel (a block of sc x sc input pixels).
+  const cv::Size msize = model.model_size();
+  const int mw = msize.width, mh = msize.height, sc = model.downscale();
 
-  candidates_.create(g.size, CV_8UC1);
-  voters_.create(g.size, CV_8UC1);
+  candidates_.create(msize, CV_8UC1);
+  voters_.create(msize, CV_8UC1);
   const cv::Mat& assoc = model.associations();
-  for (int v = 0; v < h; ++v) {
+  for (int v = 0; v < mh; ++v) {
     const int* mrow = map.ptr<int>(v);
     const float* cdrow = cdiff.ptr<float>(v);
     const std::uint8_t* arow = assoc.ptr<std::uint8_t>(v);
     std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
     std::uint8_t* vrow = voters_.ptr<std::uint8_t>(v);
-    for (int u = 0; u < w; ++u) {
+    for (int u = 0; u < mw; ++u) {
       crow[u] = 0;
       const auto a = static_cast<Association>(arow[u]);
       // Only attempted fusions vote: a pixel without a measurement or without a model point (a new
@@ -57,13 +60,14 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   counts_.assign(static_cast<std::size_t>(n), 0);
   const cv::Mat& labels = slic_.small_labels();
   const int s = slic_.scale();
-  for (int v = 0; v < h; ++v) {
-    const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
+  // A model pixel votes in the superpixel of its block's top-left input pixel.
+  for (int v = 0; v < mh; ++v) {
+    const int* lrow = labels.ptr<int>(std::min(v * sc / s, labels.rows - 1));
     const std::uint8_t* crow = candidates_.ptr<std::uint8_t>(v);
     const std::uint8_t* mrow = voters_.ptr<std::uint8_t>(v);
-    for (int u = 0; u < w; ++u) {
+    for (int u = 0; u < mw; ++u) {
       if (mrow[u] == 0) continue;
-      const auto l = static_cast<std::size_t>(lrow[std::min(u / s, labels.cols - 1)]);
+      const auto l = static_cast<std::size_t>(lrow[std::min(u * sc / s, labels.cols - 1)]);
       ++counts_[l];
       if (crow[u] != 0) ++votes_[l];
     }
@@ -75,17 +79,19 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     // A vote needs a few measured pixels: a superpixel of sky with two stray disparities decides nothing.
-    const bool dyn = counts_[k] >= 8 && static_cast<float>(votes_[k]) >= config_.dynamic_vote * static_cast<float>(counts_[k]);
+    const bool dyn = counts_[k] * sc * sc >= 8 && static_cast<float>(votes_[k]) >= config_.dynamic_vote * static_cast<float>(counts_[k]);
     votes_[k] = dyn ? 1 : 0;
     if (dyn) ++out.dynamic_superpixels;
   }
   out.dynamic = cv::Mat::zeros(g.size, CV_8UC1);
   if (out.dynamic_superpixels > 0) {
+    col_label_.resize(static_cast<std::size_t>(w));
+    for (int u = 0; u < w; ++u) col_label_[static_cast<std::size_t>(u)] = std::min(u / s, labels.cols - 1);
     for (int v = 0; v < h; ++v) {
       const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
       std::uint8_t* orow = out.dynamic.ptr<std::uint8_t>(v);
       for (int u = 0; u < w; ++u) {
-        if (votes_[static_cast<std::size_t>(lrow[std::min(u / s, labels.cols - 1)])] != 0) orow[u] = 255;
+        orow[u] = votes_[static_cast<std::size_t>(lrow[col_label_[static_cast<std::size_t>(u)]])] != 0 ? 255 : 0;
       }
     }
   }

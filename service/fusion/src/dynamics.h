@@ -28,7 +28,8 @@ class DynamicsEstimator {
   Result<DynamicMap> estimate(const GlobalModel& model, const FusionInput& in);
 
   const GridSlic& superpixels() const { return slic_; }
-  /// CV_8U of the last frame: 255 where the measurement was a dynamic candidate (before the vote).
+  /// CV_8U of the last frame at the model's size: 255 where the measurement was a dynamic
+  /// candidate (before the vote).
   const cv::Mat& candidates() const { return candidates_; }
 
  private:
@@ -37,6 +38,7 @@ class DynamicsEstimator {
   GridSlic slic_;
   cv::Mat candidates_, voters_;
   std::vector<int> votes_, counts_;
+  std::vector<int> col_label_;  ///< label column of each input column
 };
 
 }  // namespace sov::fusion

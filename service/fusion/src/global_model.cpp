@@ -9,6 +9,8 @@
 #include <limits>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 namespace sov::fusion {
 
 namespace {
@@ -86,9 +88,19 @@ Status GlobalModel::predict(const FusionInput& in) {
   if (predicted_ && f.index == predicted_index_ && f.t == predicted_t_) return {};
 
   stats_ = ModelFrameStats{};
-  const cv::Size size = f.geometry.size;
-  if (size != size_) {
+  const int scale = config_.model_downscale;
+  if (scale != 1 && scale != 2) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: model_downscale must be 1 or 2, not " + std::to_string(scale));
+  }
+  const cv::Size input = f.geometry.size;
+  const cv::Size size(input.width / scale, input.height / scale);
+  if (size.width < 2 || size.height < 2) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: image too small for model_downscale " + std::to_string(scale));
+  }
+  if (input != input_size_ || scale != scale_) {
     // A new resolution (or the first frame): the buffers are sized once per resolution.
+    input_size_ = input;
+    scale_ = scale;
     size_ = size;
     clear();
     capacity_ = static_cast<std::size_t>(std::max(1.0f, config_.capacity_per_pixel) *
@@ -99,12 +111,18 @@ Status GlobalModel::predict(const FusionInput& in) {
     zbuf_.create(size, CV_32FC1);
     colour_diff_.create(size, CV_32FC1);
     assoc_.create(size, CV_8UC1);
+    if (scale > 1) {
+      grey_.create(size, CV_8UC1);
+      disp_.create(size, CV_32FC1);
+    }
   }
-  fx_ = static_cast<float>(f.geometry.f_px);
+  // A model pixel's centre is the centre of its input block: input x = scale * (x_m + 0.5) - 0.5.
+  const float s = static_cast<float>(scale);
+  fx_ = static_cast<float>(f.geometry.f_px) / s;
   inv_f_ = 1.0f / fx_;
-  cx_ = static_cast<float>(f.geometry.cx);
-  cy_ = static_cast<float>(f.geometry.cy);
-  fb_ = static_cast<float>(f.geometry.f_px * f.geometry.baseline_m);
+  cx_ = (static_cast<float>(f.geometry.cx) + 0.5f) / s - 0.5f;
+  cy_ = (static_cast<float>(f.geometry.cy) + 0.5f) / s - 0.5f;
+  fb_ = static_cast<float>(f.geometry.f_px * f.geometry.baseline_m) / s;
   if (motion_trusted(in.motion, config_.min_motion_confidence)) {
     T_curr_prev_ = in.motion->T_curr_prev.matrix().cast<float>();
     const Eigen::Matrix3f R = T_curr_prev_.topLeftCorner<3, 3>();
@@ -119,19 +137,51 @@ Status GlobalModel::predict(const FusionInput& in) {
     }
     clear();
   }
-  build_fusion_map(f.geometry);
-  associate_pixels(f.left_grey, in.disparity->disparity);
+  reduce_inputs(f.left_grey, in.disparity->disparity);
+  build_fusion_map();
+  associate_pixels(grey_, disp_);
   predicted_ = true;
   predicted_index_ = f.index;
   predicted_t_ = f.t;
   return {};
 }
 
-void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
+void GlobalModel::reduce_inputs(const cv::Mat& grey, const cv::Mat& disparity) {
+  if (scale_ == 1) {
+    grey_ = grey;  // headers: the frame outlives predict() and fuse()
+    disp_ = disparity;
+    return;
+  }
+  // The mean of each 2x2 block (an odd last row / column of the input is left out).
+  const cv::Rect even(0, 0, 2 * size_.width, 2 * size_.height);
+  cv::resize(grey(even), grey_, size_, 0, 0, cv::INTER_AREA);
+  const float spread = config_.max_block_spread_px;
+  for (int v = 0; v < size_.height; ++v) {
+    const float* r0 = disparity.ptr<float>(2 * v);
+    const float* r1 = disparity.ptr<float>(2 * v + 1);
+    float* out = disp_.ptr<float>(v);
+    for (int u = 0; u < size_.width; ++u) {
+      const float d[4] = {r0[2 * u], r0[2 * u + 1], r1[2 * u], r1[2 * u + 1]};
+      float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+      int n = 0;
+      for (const float x : d) {
+        if (!(x > 0)) continue;
+        sum += x;
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+        ++n;
+      }
+      // Half of the block at least, on one surface; the mean halves for the model's pixel size.
+      out[u] = n >= 2 && hi - lo <= spread ? 0.5f * sum / static_cast<float>(n) : 0.0f;
+    }
+  }
+}
+
+void GlobalModel::build_fusion_map() {
   fusion_map_.setTo(-1);
   zbuf_.setTo(std::numeric_limits<float>::infinity());
-  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
-  const int w = g.size.width, h = g.size.height;
+  const float fx = fx_, cx = cx_, cy = cy_;
+  const int w = size_.width, h = size_.height;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     ModelPoint& p = points_[i];
     p.measured = 0;
@@ -215,25 +265,26 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   if (!dynamic.empty() && (dynamic.type() != CV_8UC1 || dynamic.size() != g.size)) {
     return make_error(ErrorCode::kInvalidInput, "fusion: dynamic map must be CV_8UC1 of the frame's size");
   }
-  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
-  const int w = g.size.width, h = g.size.height;
+  const float fx = fx_, cx = cx_, cy = cy_;
+  const int w = size_.width, h = size_.height, sc = scale_;
   const std::uint16_t min_conf = config_.min_confidence;
 
   for (ModelPoint& p : points_) p.age = saturating_inc(p.age);
 
   for (int v = 0; v < h; ++v) {
-    const float* drow = in.disparity->disparity.ptr<float>(v);
-    const std::uint8_t* grow = f.left_grey.ptr<std::uint8_t>(v);
+    const float* drow = disp_.ptr<float>(v);
+    const std::uint8_t* grow = grey_.ptr<std::uint8_t>(v);
     int* mrow = fusion_map_.ptr<int>(v);
     const std::uint8_t* arow = assoc_.ptr<std::uint8_t>(v);
-    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v);
+    // The dynamic map is at input size: a model pixel reads its block's top-left pixel.
+    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v * sc);
     for (int u = 0; u < w; ++u) {
       const auto a = static_cast<Association>(arow[u]);
       if (a == Association::kNoMeasurement) continue;
       const Eigen::Vector3f m = measurement(u, v, drow[u]).p_cam;
       const bool in_voi = config_.voi.contains(m.x(), m.y(), m.z());
       const float grey = grow[u];
-      const std::uint8_t dyn = (dynrow != nullptr && dynrow[u] != 0) ? 1 : 0;
+      const std::uint8_t dyn = (dynrow != nullptr && dynrow[u * sc] != 0) ? 1 : 0;
       const int idx = mrow[u];
       if (idx < 0) {
         if (!in_voi) continue;
@@ -285,7 +336,7 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     if (!dynamic.empty() && p.measured == 0 && p.on_map != 0) {
       const float inv_z = 1.0f / p.p_cam.z();
       const int u = round_px(fx * p.p_cam.x() * inv_z + cx), v = round_px(fx * p.p_cam.y() * inv_z + cy);
-      if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
+      if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v * sc, u * sc) != 0 ? 1 : 0;
     }
     bool keep = true;
     if (p.drop != 0) {
@@ -328,6 +379,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   result.model_reset = stats_.reset;
   result.depth_m = cv::Mat::zeros(g.size, CV_32FC1);
   result.points.reserve(points_.size());
+  // The outputs are at input size: a model coordinate x is input coordinate scale * (x + 0.5) - 0.5.
+  const float s = static_cast<float>(sc), s_off = 0.5f * s - 0.5f;
+  const int wi = g.size.width, hi = g.size.height;
   for (ModelPoint& p : points_) {
     const float z = p.p_cam.z();
     const bool confident = p.confidence >= min_conf;
@@ -342,13 +396,15 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     // Only what the camera sees now: a point off the fusion map is hidden behind a nearer one (or
     // has a better point of its surface on its pixel) and would show through what stands in front.
     if (p.on_map == 0 || u < 0 || v < 0 || u >= w || v >= h) continue;
+    const float ui = s * uf + s_off, vi = s * vf + s_off;
     if (confident) {
-      // A point stands for the surface patch its first pixel saw (z0 / f wide): drawn with that
-      // footprint (half a pixel more for the rounding of its position), so a surface seen from
-      // nearer than when it was first measured stays closed instead of breaking into dots.
-      const float hs = std::min(kMaxSplatHalfPx, 0.5f * p.z_created / z + 0.25f);
-      const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))), u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
-      const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))), v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
+      // A point stands for the surface patch its first model pixel saw (z0 / f wide): drawn with
+      // that footprint in input pixels (a 2x2 block at model_downscale 2; half a pixel more for
+      // the rounding of its position), so a surface seen from nearer than when it was first
+      // measured stays closed instead of breaking into dots.
+      const float hs = std::min(kMaxSplatHalfPx * s, 0.5f * s * p.z_created / z + 0.25f);
+      const int u0 = std::max(0, static_cast<int>(std::ceil(ui - hs))), u1 = std::min(wi - 1, static_cast<int>(std::floor(ui + hs)));
+      const int v0 = std::max(0, static_cast<int>(std::ceil(vi - hs))), v1 = std::min(hi - 1, static_cast<int>(std::floor(vi + hs)));
       for (int vv = v0; vv <= v1; ++vv) {
         float* drow = result.depth_m.ptr<float>(vv);
         for (int uu = u0; uu <= u1; ++uu) {
@@ -357,11 +413,12 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       }
     }
     if ((confident && p.dynamic == 0) || p.dynamic != 0) {
-      result.points.push_back(SegmentationPoint{p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0, {u, v}});
+      result.points.push_back(SegmentationPoint{p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0,
+                                                {std::clamp(round_px(ui), 0, wi - 1), std::clamp(round_px(vi), 0, hi - 1)}});
     }
   }
   result.model_points = points_.size();
-  f.left_grey.copyTo(prev_grey_);
+  grey_.copyTo(prev_grey_);
   return result;
 }
 

@@ -26,6 +26,13 @@ struct VolumeOfInterest {
 /// \brief Every parameter of the two stages.
 struct FusionConfig {
   VolumeOfInterest voi;
+  /// The model and its fusion map are kept at the input resolution divided by this (1 or 2): at 2
+  /// one point stands for a 2x2 pixel block (4x fewer points to move, project and merge), measured
+  /// by the block's mean disparity; the outputs (fused depth, dynamic map) stay at input size.
+  int model_downscale = 2;
+  /// A 2x2 block whose valid disparities spread more than this (px at input resolution) straddles
+  /// a depth edge, where stereo mixes foreground and background: it gives no measurement.
+  float max_block_spread_px = 1.0f;
   /// Model point and measurement fuse when closer than this (the paper: 0.20 m, the depth accuracy
   /// of its rig at 5 m).
   float merge_distance_m = 0.20f;

@@ -74,8 +74,8 @@ class GlobalModel {
   /// dynamic superpixels. predict() must have run on this frame.
   Result<FusedFrame> fuse(const FusionInput& in, const cv::Mat& dynamic);
 
-  /// \brief The measurement of pixel (u, v) from a disparity d (px); invalid without disparity or
-  /// nearer than min_depth_m.
+  /// \brief The measurement of model pixel (u, v) from a disparity d (px at model size); invalid
+  /// without disparity or nearer than min_depth_m.
   Measurement measurement(int u, int v, float d) const {
     if (!(d > 0)) return {};
     const float z = fb_ / d;
@@ -96,21 +96,29 @@ class GlobalModel {
   /// \brief The merge distance at depth z: merge_distance_m, or merge_disparity_px of disparity
   /// where that is more (far away).
   float merge_tolerance_m(float z) const {
-    return std::max(config_.merge_distance_m, z * z * config_.merge_disparity_px / fb_);
+    // merge_disparity_px is in input pixels: f*b at input size is fb_ * scale_.
+    return std::max(config_.merge_distance_m, z * z * config_.merge_disparity_px / (fb_ * static_cast<float>(scale_)));
   }
 
   const FusionConfig& config() const { return config_; }
-  /// CV_32F after predict(): on pixels with a model point, the grey-level difference between the
-  /// current image and the previous one remapped through the flow the model predicts (the point's
-  /// pixel in the previous image); where that pixel is unknown, against the point's own grey.
+  /// The model's images (fusion map, colour difference, associations, the grey and disparity it
+  /// measures from) are at the input size divided by this: model pixel (u, v) is the input block
+  /// whose top-left pixel is (u, v) * downscale().
+  int downscale() const { return scale_; }
+  /// The size of the model's images after predict().
+  cv::Size model_size() const { return size_; }
+  /// CV_32F after predict(), model size: on pixels with a model point, the grey-level difference
+  /// between the current image and the previous one remapped through the flow the model predicts
+  /// (the point's pixel in the previous image); where that pixel is unknown, against the point's
+  /// own grey.
   const cv::Mat& colour_diff() const { return colour_diff_; }
-  /// CV_8U after predict(): the Association of every pixel.
+  /// CV_8U after predict(), model size: the Association of every pixel.
   const cv::Mat& associations() const { return assoc_; }
   const std::vector<ModelPoint>& points() const { return points_; }
   std::size_t capacity() const { return capacity_; }
-  /// CV_32S: index of the model point on each pixel after predict(), -1 none.
+  /// CV_32S, model size: index of the model point on each pixel after predict(), -1 none.
   const cv::Mat& fusion_map() const { return fusion_map_; }
-  /// The previous frame's grey image (empty before the second frame or after a reset).
+  /// The previous frame's grey image at model size (empty before the second frame or after a reset).
   const cv::Mat& previous_grey() const { return prev_grey_; }
   /// T_curr_prev of the frame predicted last (identity after a reset).
   const Eigen::Matrix4f& T_curr_prev() const { return T_curr_prev_; }
@@ -119,7 +127,9 @@ class GlobalModel {
 
  private:
   void clear();
-  void build_fusion_map(const pipeline::RectifiedGeometry& g);
+  /// Reduces the frame's grey and disparity to the model size (grey_ and disp_).
+  void reduce_inputs(const cv::Mat& grey, const cv::Mat& disparity);
+  void build_fusion_map();
   void associate_pixels(const cv::Mat& grey, const cv::Mat& disparity);
 
   FusionConfig config_;
@@ -127,8 +137,12 @@ class GlobalModel {
   std::vector<ModelPoint> next_;  ///< the survivors of a frame, in pixel order, then swapped in
   std::size_t capacity_ = 0;
   cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_, assoc_;
+  cv::Mat grey_, disp_;  ///< this frame's grey and disparity (px at model size) at model size
+  /// Intrinsics at model size (a model pixel's centre is its block's centre), and f*b at model size
+  /// (z = fb_ / d for a disparity d in model pixels).
   float fx_ = 1, inv_f_ = 1, cx_ = 0, cy_ = 0, fb_ = 0;
-  cv::Size size_;
+  int scale_ = 1;
+  cv::Size size_, input_size_;
   Eigen::Matrix4f T_curr_prev_ = Eigen::Matrix4f::Identity();
   bool predicted_ = false;
   TimestampNs predicted_t_ = 0;
