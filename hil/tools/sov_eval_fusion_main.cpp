@@ -1,11 +1,14 @@
-// sov-eval-fusion: runs rectify + disparity + the dynamics and fusion stages over a simulated
-// recording with ground-truth motion and scores the fused depth against the single-frame depth,
-// and the dynamic masks against the simulator's per-pixel object ids.
+// sov-eval-fusion: runs rectify + disparity + egomotion (or the ground-truth motion) + the dynamics
+// and fusion stages over a simulated recording and scores the fused depth against the
+// single-frame depth, and the dynamic masks against the simulator's per-pixel object ids.
+// With --baseline a second model with the previous configuration (full-resolution model) runs on
+// the same frames, so both are timed side by side in one run.
 
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +17,7 @@
 
 #include "sov/common/cli.h"
 #include "sov/eval/fusion_metrics.h"
+#include "sov/egomotion/egomotion_stage.h"
 #include "sov/fusion/fusion_stages.h"
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/pipeline/rectify_stage.h"
@@ -46,6 +50,28 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+/// One fusion configuration under test, with its own stages and scores.
+struct Variant {
+  Variant(std::string n, const fusion::FusionConfig& c)
+      : name(std::move(n)), config(c), stages(fusion::make_fusion_stages(c, 1e9, 1e9)) {}
+  std::string name;
+  fusion::FusionConfig config;
+  fusion::FusionStages stages;
+  eval::DepthDeviation fused;
+  eval::DynamicScore dynamics;
+  std::size_t max_model = 0;
+  std::vector<double> cpu_ms[2];
+};
+
+/// The configuration before the half-resolution model (issue 3): a point per pixel, superpixels
+/// on the image at 320 px wide.
+fusion::FusionConfig baseline_config() {
+  fusion::FusionConfig c;
+  c.model_downscale = 1;
+  c.superpixel_max_width = 320;
+  return c;
+}
+
 int fail(const std::string& message) {
   std::cerr << "sov-eval-fusion: " << message << "\n";
   return cli::kUsageExit;
@@ -55,23 +81,30 @@ int fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   cli::Parser p(
-      "sov-eval-fusion", "--recording REC [--frames N] [--motion gt] [--scenario NAME --seed N]",
-      "Runs RectifyStage and DisparityStage (default DisparityConfig), then the dynamics and fusion\n"
-      "stages (default FusionConfig) with the ground-truth motion of REC/gt/poses.csv. Prints the mean\n"
+      "sov-eval-fusion", "--recording REC [--frames N] [--motion vo|gt] [--baseline] [--scenario NAME --seed N]",
+      "Runs RectifyStage and DisparityStage (default DisparityConfig), the egomotion stage with REC's\n"
+      "IMU samples (--motion vo, the default, as the pipeline does; a failed estimate is an untrusted\n"
+      "identity) or the ground-truth motion of REC/gt/poses.csv (--motion gt), then the dynamics and\n"
+      "fusion stages (default FusionConfig). Prints the mean\n"
       "relative deviation |z - z_gt| / z_gt of the single-frame depth f*b/d and of the fused depth, and\n"
       "their coverage, over the ground-truth pixels inside the fusion's volume of interest (camera\n"
       "frame), from the frame where points can first be confident on. With --scenario and --seed (the\n"
       "sov-sim arguments that made REC) it re-renders the object ids and prints the dynamic recall on\n"
       "the dynamic objects' pixels and the false-positive rate on static pixels, inside the VOI, from\n"
-      "the second frame on. Then the stages' median and p95 time. Exit 2 on a bad input.");
+      "the second frame on. Then the stages' median and p95 time (wall, and CPU time of the thread).\n"
+      "--baseline also runs the previous configuration (full-resolution model, superpixels at 320 px)\n"
+      "on the same frames and motion and prints its scores and times too. Exit 2 on a bad input.");
   p.add_option("--recording", "REC", "recording folder with gt/poses.csv and gt/depth");
   p.add_option("--frames", "N", "process at most N frames (default: all)");
-  p.add_option("--motion", "SOURCE", "where the motion comes from; only 'gt' for now");
+  p.add_option("--motion", "SOURCE", "vo: the egomotion stage (default); gt: the recording's true poses");
+  p.add_switch("--baseline", "also run the previous configuration side by side");
   p.add_option("--scenario", "NAME", "sov-sim scenario of REC, for the dynamic-object truth");
   p.add_option("--seed", "N", "sov-sim seed of REC");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   if (!p.value("--recording")) return fail("--recording is required");
-  if (p.value("--motion") && *p.value("--motion") != "gt") return fail("--motion: only 'gt' is supported");
+  const std::string motion_source = p.value("--motion").value_or("vo");
+  if (motion_source != "vo" && motion_source != "gt") return fail("--motion must be 'vo' or 'gt', not '" + motion_source + "'");
+  const bool use_gt_motion = motion_source == "gt";
   auto frames_opt = p.int_value("--frames", 1, 1000000);
   if (!frames_opt) return fail(frames_opt.error().message);
   auto seed_opt = p.int_value("--seed", 0, std::int64_t{1} << 62);
@@ -81,7 +114,7 @@ int main(int argc, char** argv) {
   auto rec = recording::RecordingReader::open(*p.value("--recording"));
   if (!rec) return fail(rec.error().message);
   const std::size_t n = std::min<std::size_t>(rec->frame_count(), frames_opt->value_or(1000000));
-  if (rec->gt_poses().size() < n) return fail("the recording has fewer gt poses than frames");
+  if (rec->gt_poses().size() < n) return fail("the recording has fewer gt poses than frames (gt/poses.csv)");
 
   std::optional<sim::SimSetup> setup;
   if (seed_opt->has_value()) {
@@ -99,17 +132,21 @@ int main(int argc, char** argv) {
 
   pipeline::RectifyStage rectify(rec->calibration(), 1e9);
   pipeline::DisparityStage disparity(pipeline::DisparityConfig{}, 1e9);
-  const fusion::FusionConfig config;
-  fusion::FusionStages stages = fusion::make_fusion_stages(config, 1e9, 1e9);
+  egomotion::EgomotionStage egomotion(egomotion::EgomotionConfig{}, rec->calibration().T_imu_cam0, 1e9);
+  std::vector<Variant> variants;
+  variants.push_back(Variant("current", fusion::FusionConfig{}));
+  if (p.has("--baseline")) variants.push_back(Variant("baseline", baseline_config()));
+  const fusion::FusionConfig& config = variants.front().config;
   pipeline::StageRunner runner;
   const eval::CameraBox box{-config.voi.left_m, config.voi.right_m, -config.voi.up_m,
                             config.voi.down_m,  -config.voi.back_m, config.voi.front_m};
   const std::size_t first_scored = config.min_confidence - 1u;
-  eval::DepthDeviation single_total, fused_total;
-  eval::DynamicScore dyn_total;
-  std::size_t max_model = 0;
-  std::vector<double> cpu_ms[2];
+  eval::DepthDeviation single_total;
+  std::size_t motion_failures = 0;
 
+  const std::vector<recording::ImuSample>& imu = rec->imu();
+  std::size_t next_imu = 0;
+  TimestampNs previous_t = std::numeric_limits<TimestampNs>::min();
   Eigen::Isometry3d T_world_prev = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < n; ++i) {
     auto images = rec->load_frame(i);
@@ -119,6 +156,10 @@ int main(int argc, char** argv) {
     sf.index = static_cast<std::int64_t>(i);
     sf.left = images->left;
     sf.right = images->right;
+    // The IMU samples of (previous frame, this frame], as replay hands them to the pipeline.
+    while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
+    while (next_imu < imu.size() && imu[next_imu].t <= sf.t) sf.imu.push_back(imu[next_imu++]);
+    previous_t = sf.t;
     pipeline::FrameTimings timings;
     auto rect = runner.run(rectify, sf, timings);
     if (!rect) return fail(rect.error().message);
@@ -129,24 +170,22 @@ int main(int argc, char** argv) {
     pipeline::MotionEstimate motion;
     motion.t = sf.t;
     motion.index = sf.index;
-    if (i > 0) {
-      motion.T_curr_prev = T_world_curr.inverse() * T_world_prev;
-      motion.confidence = 1;
-      motion.source = pipeline::MotionSource::kVision;
+    if (use_gt_motion) {
+      if (i > 0) {
+        motion.T_curr_prev = T_world_curr.inverse() * T_world_prev;
+        motion.confidence = 1;
+        motion.source = pipeline::MotionSource::kVision;
+      }
+    } else {
+      auto m = runner.run(egomotion, egomotion::EgomotionInput{&*rect, &sf.imu}, timings);
+      // As the pipeline: a failed estimate is an identity nobody may trust (the model restarts).
+      if (m) {
+        motion = *m;
+      } else {
+        ++motion_failures;
+      }
     }
     T_world_prev = T_world_curr;
-
-    const fusion::FusionInput in{&*rect, &*disp, &motion};
-    const double c0 = thread_cpu_ms();
-    auto dyn = runner.run(*stages.dynamics, in, timings);
-    const double c1 = thread_cpu_ms();
-    if (!dyn) return fail(dyn.error().message);
-    auto fused = runner.run(*stages.fusion, fusion::FusionStageInput{in, &*dyn}, timings);
-    const double c2 = thread_cpu_ms();
-    if (!fused) return fail(fused.error().message);
-    cpu_ms[0].push_back(c1 - c0);
-    cpu_ms[1].push_back(c2 - c1);
-    max_model = std::max(max_model, fused->model_points);
 
     auto gt_mm = rec->load_gt_depth(i);
     if (!gt_mm) return fail(gt_mm.error().message);
@@ -156,8 +195,7 @@ int main(int argc, char** argv) {
     const pipeline::RectifiedGeometry& g = rect->geometry;
     const cv::Mat voi = eval::box_mask(gt, g.f_px, g.cx, g.cy, box);
     const auto single = eval::depth_deviation(gt, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi);
-    const auto fd = eval::depth_deviation(gt, fused->depth_m, voi);
-    std::optional<eval::DynamicScore> ds;
+    cv::Mat truth;
     if (setup && i > 0) {
       sim::RenderOptions ro;
       const sim::View view = sim::render_view(setup->scene, setup->scene.at(sim::sim_time_s(sf.t)), setup->camera,
@@ -168,49 +206,72 @@ int main(int argc, char** argv) {
       if (static_cast<std::size_t>(cv::countNonZero(diff > 0.002f)) > gt.total() / 100) {
         return fail("--scenario/--seed do not reproduce REC's ground-truth depth");
       }
-      cv::Mat truth = cv::Mat::zeros(gt.size(), CV_8UC1);
+      truth = cv::Mat::zeros(gt.size(), CV_8UC1);
       for (int v = 0; v < gt.rows; ++v) {
         for (int u = 0; u < gt.cols; ++u) {
           const int id = view.ids.at<int>(v, u);
           if (id > 0 && setup->scene.objects[static_cast<std::size_t>(id - 1)].dynamic()) truth.at<std::uint8_t>(v, u) = 255;
         }
       }
-      ds = eval::dynamic_score(truth, dyn->dynamic, voi);
-      dyn_total.add(*ds);
     }
-    std::printf("frame %3zu  single %.2f %% cov %.1f %%  fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  "
-                "superpixels %d/%d",
-                i, 100 * single.mean(), 100 * single.coverage(), 100 * fd.mean(), 100 * fd.coverage(),
-                fused->model_points, fused->confident_points, fused->dynamic_points, dyn->dynamic_superpixels,
-                dyn->superpixels);
-    if (ds) {
-      std::printf("  dyn recall %.1f %% (%lld px) fp %.2f %%", 100 * ds->recall(), ds->dynamic_pixels,
-                  100 * ds->false_positive_rate());
+    if (i >= first_scored) single_total.add(single);
+    std::printf("frame %3zu  single %.2f %% cov %.1f %%", i, 100 * single.mean(), 100 * single.coverage());
+    for (Variant& var : variants) {
+      const fusion::FusionInput in{&*rect, &*disp, &motion};
+      const double c0 = thread_cpu_ms();
+      auto dyn = runner.run(*var.stages.dynamics, in, timings);
+      const double c1 = thread_cpu_ms();
+      if (!dyn) return fail(dyn.error().message);
+      auto fused = runner.run(*var.stages.fusion, fusion::FusionStageInput{in, &*dyn}, timings);
+      const double c2 = thread_cpu_ms();
+      if (!fused) return fail(fused.error().message);
+      var.cpu_ms[0].push_back(c1 - c0);
+      var.cpu_ms[1].push_back(c2 - c1);
+      var.max_model = std::max(var.max_model, fused->model_points);
+      const auto fd = eval::depth_deviation(gt, fused->depth_m, voi);
+      if (i >= first_scored) var.fused.add(fd);
+      std::printf("  | %s fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  superpixels %d/%d", var.name.c_str(),
+                  100 * fd.mean(), 100 * fd.coverage(), fused->model_points, fused->confident_points,
+                  fused->dynamic_points, dyn->dynamic_superpixels, dyn->superpixels);
+      if (!truth.empty()) {
+        const eval::DynamicScore ds = eval::dynamic_score(truth, dyn->dynamic, voi);
+        var.dynamics.add(ds);
+        std::printf("  dyn recall %.1f %% (%lld px) fp %.2f %%", 100 * ds.recall(), ds.dynamic_pixels,
+                    100 * ds.false_positive_rate());
+      }
     }
     std::printf("\n");
-    if (i >= first_scored) {
-      single_total.add(single);
-      fused_total.add(fd);
-    }
   }
   if (n <= first_scored) return fail("need more than " + std::to_string(first_scored) + " frames");
-  std::printf("depth over frames %zu..%zu, gt pixels in the VOI: single-frame %.2f %% (coverage %.1f %%), "
-              "fused %.2f %% (coverage %.1f %%), ratio %.3f\n",
-              first_scored, n - 1, 100 * single_total.mean(), 100 * single_total.coverage(), 100 * fused_total.mean(),
-              100 * fused_total.coverage(), single_total.mean() > 0 ? fused_total.mean() / single_total.mean() : 0.0);
-  if (setup) {
-    std::printf("dynamics over frames 1..%zu, gt pixels in the VOI: recall %.1f %% of %lld dynamic px, "
-                "false positives %.2f %% of %lld static px\n",
-                n - 1, 100 * dyn_total.recall(), dyn_total.dynamic_pixels, 100 * dyn_total.false_positive_rate(),
-                dyn_total.static_pixels);
+  std::printf("motion: %s", use_gt_motion ? "ground truth\n" : "egomotion stage");
+  if (!use_gt_motion) {
+    std::printf(", %zu failed estimates, median %.2f ms\n", motion_failures, egomotion.stats().percentile_ms(50));
   }
-  std::printf("max model points %zu\n", max_model);
-  const pipeline::StageBase* timed[2] = {stages.dynamics.get(), stages.fusion.get()};
-  for (int k = 0; k < 2; ++k) {
-    const pipeline::StageBase* s = timed[k];
-    std::printf("%s: wall median %.2f ms, p95 %.2f ms; thread CPU median %.2f ms, p95 %.2f ms; over %llu frames\n",
-                s->name().c_str(), s->stats().percentile_ms(50), s->stats().percentile_ms(95), percentile(cpu_ms[k], 50),
-                percentile(cpu_ms[k], 95), static_cast<unsigned long long>(s->stats().runs()));
+  for (const Variant& var : variants) {
+    std::printf("[%s] depth over frames %zu..%zu, gt pixels in the VOI: single-frame %.2f %% (coverage %.1f %%), "
+                "fused %.2f %% (coverage %.1f %%), ratio %.3f\n",
+                var.name.c_str(), first_scored, n - 1, 100 * single_total.mean(), 100 * single_total.coverage(),
+                100 * var.fused.mean(), 100 * var.fused.coverage(),
+                single_total.mean() > 0 ? var.fused.mean() / single_total.mean() : 0.0);
+    if (setup) {
+      std::printf("[%s] dynamics over frames 1..%zu, gt pixels in the VOI: recall %.1f %% of %lld dynamic px, "
+                  "false positives %.2f %% of %lld static px\n",
+                  var.name.c_str(), n - 1, 100 * var.dynamics.recall(), var.dynamics.dynamic_pixels,
+                  100 * var.dynamics.false_positive_rate(), var.dynamics.static_pixels);
+    }
+    std::printf("[%s] max model points %zu\n", var.name.c_str(), var.max_model);
+    const pipeline::StageBase* timed[2] = {var.stages.dynamics.get(), var.stages.fusion.get()};
+    std::vector<double> sum_ms;
+    for (std::size_t k = 0; k < var.cpu_ms[0].size(); ++k) sum_ms.push_back(var.cpu_ms[0][k] + var.cpu_ms[1][k]);
+    for (int k = 0; k < 2; ++k) {
+      const pipeline::StageBase* st = timed[k];
+      std::printf("[%s] %s: wall median %.2f ms, p95 %.2f ms; thread CPU median %.2f ms, p95 %.2f ms; over %llu frames\n",
+                  var.name.c_str(), st->name().c_str(), st->stats().percentile_ms(50), st->stats().percentile_ms(95),
+                  percentile(var.cpu_ms[k], 50), percentile(var.cpu_ms[k], 95),
+                  static_cast<unsigned long long>(st->stats().runs()));
+    }
+    std::printf("[%s] dynamics + fusion: thread CPU median %.2f ms, p95 %.2f ms\n", var.name.c_str(),
+                percentile(sum_ms, 50), percentile(sum_ms, 95));
   }
   return 0;
 }

@@ -83,16 +83,20 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
     votes_[k] = dyn ? 1 : 0;
     if (dyn) ++out.dynamic_superpixels;
   }
-  out.dynamic = cv::Mat::zeros(g.size, CV_8UC1);
-  if (out.dynamic_superpixels > 0) {
-    col_label_.resize(static_cast<std::size_t>(w));
-    for (int u = 0; u < w; ++u) col_label_[static_cast<std::size_t>(u)] = std::min(u / s, labels.cols - 1);
-    for (int v = 0; v < h; ++v) {
-      const int* lrow = labels.ptr<int>(std::min(v / s, labels.rows - 1));
-      std::uint8_t* orow = out.dynamic.ptr<std::uint8_t>(v);
-      for (int u = 0; u < w; ++u) {
-        orow[u] = votes_[static_cast<std::size_t>(lrow[col_label_[static_cast<std::size_t>(u)]])] != 0 ? 255 : 0;
+  out.dynamic = reuse_output(dynamic_out_, g.size, CV_8UC1);
+  if (out.dynamic_superpixels == 0) {
+    out.dynamic.setTo(0);
+  } else {
+    // Superpixels are constant over the label image's pixels (s x s input pixels): one input row
+    // is written per label row, in runs, and copied to the rows that share it.
+    for (int v0 = 0; v0 < h; v0 += s) {
+      const int* lrow = labels.ptr<int>(std::min(v0 / s, labels.rows - 1));
+      std::uint8_t* orow = out.dynamic.ptr<std::uint8_t>(v0);
+      for (int x = 0; x * s < w; ++x) {
+        const std::uint8_t val = votes_[static_cast<std::size_t>(lrow[std::min(x, labels.cols - 1)])] != 0 ? 255 : 0;
+        std::fill(orow + x * s, orow + std::min(w, (x + 1) * s), val);
       }
+      for (int v = v0 + 1; v < std::min(h, v0 + s); ++v) std::copy(orow, orow + w, out.dynamic.ptr<std::uint8_t>(v));
     }
   }
   return out;

@@ -38,7 +38,8 @@ class DynamicsEstimator {
   GridSlic slic_;
   cv::Mat candidates_, voters_;
   std::vector<int> votes_, counts_;
-  std::vector<int> col_label_;  ///< label column of each input column
+  std::vector<int> col_label_;
+  cv::Mat dynamic_out_;  ///< the last dynamic map handed out, reused once its consumer dropped it  ///< label column of each input column
 };
 
 }  // namespace sov::fusion

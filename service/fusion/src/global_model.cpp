@@ -54,6 +54,14 @@ std::uint16_t saturating_inc(std::uint16_t v) {
 
 }  // namespace
 
+cv::Mat reuse_output(cv::Mat& keep, cv::Size size, int type) {
+  // Reused only when nobody else holds it (the consumer dropped last frame's): a fresh image of
+  // megabytes a frame costs page faults, and the caller overwrites every pixel anyway.
+  const bool free = keep.u != nullptr && keep.u->refcount == 1 && keep.size() == size && keep.type() == type;
+  if (!free) keep = cv::Mat(size, type);
+  return keep;
+}
+
 Status validate_input(const FusionInput& in) {
   if (in.frame == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no rectified frame");
   if (in.disparity == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no disparity map");
@@ -111,6 +119,7 @@ Status GlobalModel::predict(const FusionInput& in) {
     zbuf_.create(size, CV_32FC1);
     colour_diff_.create(size, CV_32FC1);
     assoc_.create(size, CV_8UC1);
+    splat_.create(size, CV_32FC1);
     if (scale > 1) {
       grey_.create(size, CV_8UC1);
       disp_.create(size, CV_32FC1);
@@ -162,14 +171,15 @@ void GlobalModel::reduce_inputs(const cv::Mat& grey, const cv::Mat& disparity) {
     float* out = disp_.ptr<float>(v);
     for (int u = 0; u < size_.width; ++u) {
       const float d[4] = {r0[2 * u], r0[2 * u + 1], r1[2 * u], r1[2 * u + 1]};
+      // Branch-free, so the loop vectorizes: invalid samples count nowhere.
       float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
       int n = 0;
       for (const float x : d) {
-        if (!(x > 0)) continue;
-        sum += x;
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-        ++n;
+        const bool ok = x > 0;
+        sum += ok ? x : 0.0f;
+        lo = std::min(lo, ok ? x : std::numeric_limits<float>::max());
+        hi = std::max(hi, ok ? x : 0.0f);
+        n += ok ? 1 : 0;
       }
       // Half of the block at least, on one surface; the mean halves for the model's pixel size.
       out[u] = n >= 2 && hi - lo <= spread ? 0.5f * sum / static_cast<float>(n) : 0.0f;
@@ -377,9 +387,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   result.t = f.t;
   result.index = f.index;
   result.model_reset = stats_.reset;
-  result.depth_m = cv::Mat::zeros(g.size, CV_32FC1);
+  splat_.setTo(0);
   result.points.reserve(points_.size());
-  // The outputs are at input size: a model coordinate x is input coordinate scale * (x + 0.5) - 0.5.
+  // The segmentation set's pixels are at input size: model coordinate x is input s * (x + 0.5) - 0.5.
   const float s = static_cast<float>(sc), s_off = 0.5f * s - 0.5f;
   const int wi = g.size.width, hi = g.size.height;
   for (ModelPoint& p : points_) {
@@ -396,26 +406,42 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     // Only what the camera sees now: a point off the fusion map is hidden behind a nearer one (or
     // has a better point of its surface on its pixel) and would show through what stands in front.
     if (p.on_map == 0 || u < 0 || v < 0 || u >= w || v >= h) continue;
-    const float ui = s * uf + s_off, vi = s * vf + s_off;
     if (confident) {
       // A point stands for the surface patch its first model pixel saw (z0 / f wide): drawn with
-      // that footprint in input pixels (a 2x2 block at model_downscale 2; half a pixel more for
-      // the rounding of its position), so a surface seen from nearer than when it was first
-      // measured stays closed instead of breaking into dots.
-      const float hs = std::min(kMaxSplatHalfPx * s, 0.5f * s * p.z_created / z + 0.25f);
-      const int u0 = std::max(0, static_cast<int>(std::ceil(ui - hs))), u1 = std::min(wi - 1, static_cast<int>(std::floor(ui + hs)));
-      const int v0 = std::max(0, static_cast<int>(std::ceil(vi - hs))), v1 = std::min(hi - 1, static_cast<int>(std::floor(vi + hs)));
+      // that footprint (half a pixel more for the rounding of its position), so a surface seen from
+      // nearer than when it was first measured stays closed instead of breaking into dots.
+      const float hs = std::min(kMaxSplatHalfPx, 0.5f * p.z_created / z + 0.25f);
+      const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))), u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
+      const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))), v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
       for (int vv = v0; vv <= v1; ++vv) {
-        float* drow = result.depth_m.ptr<float>(vv);
+        float* drow = splat_.ptr<float>(vv);
         for (int uu = u0; uu <= u1; ++uu) {
           if (drow[uu] == 0 || z < drow[uu]) drow[uu] = z;
         }
       }
     }
     if ((confident && p.dynamic == 0) || p.dynamic != 0) {
-      result.points.push_back(SegmentationPoint{p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0,
-                                                {std::clamp(round_px(ui), 0, wi - 1), std::clamp(round_px(vi), 0, hi - 1)}});
+      result.points.push_back(SegmentationPoint{
+          p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0,
+          {std::clamp(round_px(s * uf + s_off), 0, wi - 1), std::clamp(round_px(s * vf + s_off), 0, hi - 1)}});
     }
+  }
+  // The fused depth at input size: each model pixel is its sc x sc block (an odd last row or
+  // column of the input, outside every block, stays 0).
+  result.depth_m = reuse_output(depth_out_, g.size, CV_32FC1);
+  for (int v = 0; v < hi; ++v) {
+    float* orow = result.depth_m.ptr<float>(v);
+    if (v / sc >= h) {
+      std::fill(orow, orow + wi, 0.0f);
+      continue;
+    }
+    const float* srow = splat_.ptr<float>(v / sc);
+    if (sc == 2) {
+      for (int u = 0; u < w; ++u) orow[2 * u] = orow[2 * u + 1] = srow[u];
+    } else {
+      std::copy(srow, srow + w, orow);
+    }
+    std::fill(orow + w * sc, orow + wi, 0.0f);
   }
   result.model_points = points_.size();
   grey_.copyTo(prev_grey_);

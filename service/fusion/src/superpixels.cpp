@@ -8,6 +8,10 @@
 
 namespace sov::fusion {
 
+namespace {
+constexpr int kRun = 32;  ///< pixels assigned together (a grid cell's row is ~11 at 500 superpixels)
+}  // namespace
+
 void GridSlic::segment(const cv::Mat& grey, const cv::Mat& disparity, const SuperpixelParams& params) {
   scale_ = std::max(1, (grey.cols + params.max_width - 1) / std::max(1, params.max_width));
   const cv::Size small((grey.cols + scale_ - 1) / scale_, (grey.rows + scale_ - 1) / scale_);
@@ -50,46 +54,74 @@ void GridSlic::segment(const cv::Mat& grey, const cv::Mat& disparity, const Supe
   }
   const float spatial = (params.compactness * params.compactness) / (step_ * step_);
   const float dw2 = params.disparity_weight * params.disparity_weight;
+  // Float copies of the inputs (disparity clamped at 0) and the grid cell of each row and column:
+  // the assignment below then runs over runs of pixels that share their 3x3 candidate centres,
+  // centre by centre, in loops over x that vectorize.
+  small_grey_.convertTo(grey_f_, CV_32F);
+  cv::max(small_disp_, 0.0f, disp_f_);
+  cell_of_x_.resize(static_cast<std::size_t>(w) + 1);
+  for (int x = 0; x < w; ++x) {
+    cell_of_x_[static_cast<std::size_t>(x)] = std::min(grid_x_ - 1, static_cast<int>(static_cast<float>(x) / cell_w));
+  }
+  cell_of_x_[static_cast<std::size_t>(w)] = grid_x_;  // sentinel: ends the last run
   for (int it = 0; it < std::max(1, params.iterations); ++it) {
     std::fill(sums_.begin(), sums_.end(), Sum{0, 0, 0, 0, 0});
     for (int y = 0; y < h; ++y) {
-      const std::uint8_t* grow = small_grey_.ptr<std::uint8_t>(y);
-      const float* drow = small_disp_.ptr<float>(y);
+      const float* grow = grey_f_.ptr<float>(y);
+      const float* drow = disp_f_.ptr<float>(y);
       int* lrow = labels_.ptr<int>(y);
       const int gy = std::min(grid_y_ - 1, static_cast<int>(static_cast<float>(y) / cell_h));
-      for (int x = 0; x < w; ++x) {
-        const int gx = std::min(grid_x_ - 1, static_cast<int>(static_cast<float>(x) / cell_w));
-        const float g = grow[x];
-        const float d = drow[x] > 0 ? drow[x] : 0.0f;
-        float best = std::numeric_limits<float>::max();
-        int best_i = gy * grid_x_ + gx;
+      const float fy = static_cast<float>(y);
+      int x0 = 0;
+      while (x0 < w) {
+        const int gx = cell_of_x_[static_cast<std::size_t>(x0)];
+        int x1 = x0 + 1;
+        while (x1 - x0 < kRun && cell_of_x_[static_cast<std::size_t>(x1)] == gx) ++x1;
+        const int n = x1 - x0;
+        // Local copies: the compiler sees that nothing aliases and vectorizes the loops over x.
+        float g[kRun], d[kRun], xf[kRun], best[kRun];
+        int lab[kRun];
+        for (int i = 0; i < n; ++i) {
+          g[i] = grow[x0 + i];
+          d[i] = drow[x0 + i];
+          xf[i] = static_cast<float>(x0 + i);
+          best[i] = std::numeric_limits<float>::max();
+          lab[i] = 0;
+        }
+        // Candidates in the order (ny, nx) ascending; a strict < keeps the first of equal ones.
         for (int ny = std::max(0, gy - 1); ny <= std::min(grid_y_ - 1, gy + 1); ++ny) {
           for (int nx = std::max(0, gx - 1); nx <= std::min(grid_x_ - 1, gx + 1); ++nx) {
             const int ci = ny * grid_x_ + nx;
             const Centre& c = centres_[static_cast<std::size_t>(ci)];
-            const float dg = g - c.grey, dd = d - c.disp, dx = static_cast<float>(x) - c.x,
-                        dy = static_cast<float>(y) - c.y;
-            const float dist = dg * dg + dw2 * dd * dd + spatial * (dx * dx + dy * dy);
-            if (dist < best) {
-              best = dist;
-              best_i = ci;
+            const float dy = fy - c.y, cg = c.grey, cd = c.disp, cx = c.x;
+            const float row_term = spatial * dy * dy;
+            for (int i = 0; i < n; ++i) {
+              const float dg = g[i] - cg, dd = d[i] - cd, dx = xf[i] - cx;
+              const float dist = dg * dg + dw2 * dd * dd + spatial * dx * dx + row_term;
+              const bool better = dist < best[i];
+              best[i] = better ? dist : best[i];
+              lab[i] = better ? ci : lab[i];
             }
           }
         }
-        lrow[x] = best_i;
-        Sum& s = sums_[static_cast<std::size_t>(best_i)];
-        s.x += x;
-        s.y += y;
-        s.grey += g;
-        s.disp += d;
-        s.n += 1;
+        std::copy(lab, lab + n, lrow + x0);
+        x0 = x1;
+      }
+      for (int x = 0; x < w; ++x) {
+        Sum& sm = sums_[static_cast<std::size_t>(lrow[x])];
+        sm.x += static_cast<float>(x);
+        sm.y += fy;
+        sm.grey += grow[x];
+        sm.disp += drow[x];
+        sm.n += 1;
       }
     }
     for (std::size_t i = 0; i < centres_.size(); ++i) {
-      const Sum& s = sums_[i];
-      if (s.n <= 0) continue;  // an empty cluster keeps its centre
-      centres_[i] = Centre{static_cast<float>(s.x / s.n), static_cast<float>(s.y / s.n),
-                           static_cast<float>(s.grey / s.n), static_cast<float>(s.disp / s.n)};
+      const Sum& sm = sums_[i];
+      if (sm.n <= 0) continue;  // an empty cluster keeps its centre
+      const float inv_n = 1.0f / static_cast<float>(sm.n);
+      centres_[i] = Centre{static_cast<float>(sm.x) * inv_n, static_cast<float>(sm.y) * inv_n,
+                           static_cast<float>(sm.grey) * inv_n, static_cast<float>(sm.disp) * inv_n};
     }
   }
 }

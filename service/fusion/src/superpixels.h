@@ -34,12 +34,14 @@ class GridSlic {
     float x, y, grey, disp;
   };
   struct Sum {
-    double x, y, grey, disp, n;
+    double x, y, grey, disp;
+    int n;
   };
   int scale_ = 1;
   int grid_x_ = 0, grid_y_ = 0;
   float step_ = 1;
-  cv::Mat small_grey_, small_disp_, labels_;
+  cv::Mat small_grey_, small_disp_, labels_, grey_f_, disp_f_;
+  std::vector<int> cell_of_x_;
   std::vector<Centre> centres_;
   std::vector<Sum> sums_;
 };

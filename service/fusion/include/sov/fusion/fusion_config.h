@@ -74,7 +74,7 @@ struct FusionConfig {
   float dynamic_grey_levels = 4.0f;
   int max_superpixels = 500;          ///< the paper: 500 a frame
   float dynamic_vote = 0.5f;          ///< a superpixel is dynamic when >= this share of its points are
-  int superpixel_max_width = 320;     ///< superpixels are computed on the image downscaled to this width
+  int superpixel_max_width = 160;     ///< superpixels are computed on the image downscaled to this width
   int superpixel_iterations = 4;      ///< SLIC iterations
   float superpixel_compactness = 30;  ///< grey levels that weigh as much as one grid step of distance
   /// Disparity (px at input resolution) that weighs as much as one grey level in the superpixel

@@ -137,6 +137,8 @@ class GlobalModel {
   std::vector<ModelPoint> next_;  ///< the survivors of a frame, in pixel order, then swapped in
   std::size_t capacity_ = 0;
   cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_, assoc_;
+  cv::Mat splat_;      ///< the confident points drawn at model size, before the fused depth
+  cv::Mat depth_out_;  ///< the last fused depth handed out, reused once its consumer dropped it
   cv::Mat grey_, disp_;  ///< this frame's grey and disparity (px at model size) at model size
   /// Intrinsics at model size (a model pixel's centre is its block's centre), and f*b at model size
   /// (z = fb_ / d for a disparity d in model pixels).
@@ -150,6 +152,11 @@ class GlobalModel {
   ModelFrameStats stats_;
   std::uint64_t resets_ = 0;
 };
+
+/// \brief An image of this size and type for a stage's output: `keep` itself when the last one
+/// handed out has been released by its consumer (no allocation), else a new one kept in `keep`.
+/// Its pixels are not initialised.
+cv::Mat reuse_output(cv::Mat& keep, cv::Size size, int type);
 
 /// \brief Checks a FusionInput: frame and disparity present, grey CV_8UC1, disparity CV_32FC1 of
 /// the same size as the geometry, a positive focal length and baseline.
