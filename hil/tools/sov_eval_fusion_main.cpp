@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include "sov/common/cli.h"
 #include "sov/eval/fusion_metrics.h"
@@ -50,6 +51,66 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+/// Where the fused error is: per class of pixel (0 smooth static, 1 depth edge, 2 dynamic), the
+/// covered pixels, the fused and the single-frame relative error summed over them, the signed fused
+/// error, and the part of the fused error from outliers (> 10 %).
+struct Breakdown {
+  double n[3] = {0, 0, 0}, fused[3] = {0, 0, 0}, single[3] = {0, 0, 0}, signed_fused[3] = {0, 0, 0},
+         outlier[3] = {0, 0, 0}, outlier_n[3] = {0, 0, 0}, signed_single[3] = {0, 0, 0};
+  double bin_n[5] = {}, bin_single[5] = {}, bin_fused[5] = {}, bin_abs_single[5] = {}, bin_abs_fused[5] = {};
+  void add(const cv::Mat& gt, const cv::Mat& fused_z, const cv::Mat& single_z, const cv::Mat& voi, const cv::Mat& dyn) {
+    cv::Mat lo, hi;
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
+    cv::erode(gt, lo, k);
+    cv::dilate(gt, hi, k);
+    for (int v = 0; v < gt.rows; ++v) {
+      for (int u = 0; u < gt.cols; ++u) {
+        const float g = gt.at<float>(v, u), f = fused_z.at<float>(v, u), sz = single_z.at<float>(v, u);
+        if (voi.at<std::uint8_t>(v, u) == 0 || !(g > 0) || !(f > 0)) continue;
+        const int c = (!dyn.empty() && dyn.at<std::uint8_t>(v, u) != 0) ? 2
+                      : (hi.at<float>(v, u) - lo.at<float>(v, u) > 0.05f * g) ? 1 : 0;
+        const double e = std::abs(f - g) / g;
+        n[c] += 1;
+        fused[c] += e;
+        signed_fused[c] += (f - g) / g;
+        single[c] += sz > 0 ? std::abs(sz - g) / g : 0;
+        signed_single[c] += sz > 0 ? (sz - g) / g : 0;
+        if (c == 0 && sz > 0) {
+          const int b = std::min(4, static_cast<int>(g));
+          bin_n[b] += 1;
+          bin_single[b] += (sz - g) / g;
+          bin_fused[b] += (f - g) / g;
+          bin_abs_single[b] += std::abs(sz - g) / g;
+          bin_abs_fused[b] += std::abs(f - g) / g;
+        }
+        if (e > 0.1) {
+          outlier[c] += e;
+          outlier_n[c] += 1;
+        }
+      }
+    }
+  }
+  void print(const std::string& name) const {
+    for (int b = 0; b < 5; ++b) {
+      if (bin_n[b] == 0) continue;
+      std::printf("[%s] smooth static at %d-%d m: %5.1f %% of them; single-frame %.2f %% (signed %+.2f %%), fused %.2f %% "
+                  "(signed %+.2f %%)\n",
+                  name.c_str(), b, b + 1, 100 * bin_n[b] / n[0], 100 * bin_abs_single[b] / bin_n[b],
+                  100 * bin_single[b] / bin_n[b], 100 * bin_abs_fused[b] / bin_n[b], 100 * bin_fused[b] / bin_n[b]);
+    }
+    const char* names[3] = {"smooth static", "depth edge", "dynamic"};
+    double total = n[0] + n[1] + n[2];
+    for (int c = 0; c < 3; ++c) {
+      if (n[c] == 0) continue;
+      std::printf("[%s] %-13s %5.1f %% of covered px: fused %.2f %% (signed %+.2f %%, outliers >10%% %.2f %% of px "
+                  "giving %.2f %% points), single-frame on them %.2f %% (signed %+.2f %%)\n",
+                  name.c_str(), names[c], 100 * n[c] / total, 100 * fused[c] / n[c], 100 * signed_fused[c] / n[c],
+                  100 * outlier_n[c] / n[c], 100 * outlier[c] / n[c], 100 * single[c] / n[c],
+                  100 * signed_single[c] / n[c]);
+    }
+  }
+};
+
 /// One fusion configuration under test, with its own stages and scores.
 struct Variant {
   Variant(std::string n, const fusion::FusionConfig& c)
@@ -59,6 +120,7 @@ struct Variant {
   fusion::FusionStages stages;
   eval::DepthDeviation fused;
   eval::DynamicScore dynamics;
+  Breakdown breakdown;
   std::size_t max_model = 0;
   std::vector<double> cpu_ms[2];
 };
@@ -98,6 +160,9 @@ int main(int argc, char** argv) {
   p.add_option("--frames", "N", "process at most N frames (default: all)");
   p.add_option("--motion", "SOURCE", "vo: the egomotion stage (default); gt: the recording's true poses");
   p.add_switch("--baseline", "also run the previous configuration side by side");
+  p.add_option("--refine-window", "N", "DisparityConfig::refine_window (default: the config's; 0 = off)");
+  p.add_switch("--full-res-disparity", "DisparityConfig::half_resolution = false (slow; for comparison)");
+  p.add_switch("--breakdown", "print where the fused error is: smooth, depth-edge and dynamic pixels, outliers");
   p.add_option("--scenario", "NAME", "sov-sim scenario of REC, for the dynamic-object truth");
   p.add_option("--seed", "N", "sov-sim seed of REC");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
@@ -131,7 +196,12 @@ int main(int argc, char** argv) {
   }
 
   pipeline::RectifyStage rectify(rec->calibration(), 1e9);
-  pipeline::DisparityStage disparity(pipeline::DisparityConfig{}, 1e9);
+  pipeline::DisparityConfig disparity_config;
+  auto refine_opt = p.int_value("--refine-window", 0, 31);
+  if (!refine_opt) return fail(refine_opt.error().message);
+  if (refine_opt->has_value()) disparity_config.refine_window = static_cast<int>(**refine_opt);
+  if (p.has("--full-res-disparity")) disparity_config.half_resolution = false;
+  pipeline::DisparityStage disparity(disparity_config, 1e9);
   egomotion::EgomotionStage egomotion(egomotion::EgomotionConfig{}, rec->calibration().T_imu_cam0, 1e9);
   std::vector<Variant> variants;
   variants.push_back(Variant("current", fusion::FusionConfig{}));
@@ -230,6 +300,9 @@ int main(int argc, char** argv) {
       var.max_model = std::max(var.max_model, fused->model_points);
       const auto fd = eval::depth_deviation(gt, fused->depth_m, voi);
       if (i >= first_scored) var.fused.add(fd);
+      if (i >= first_scored && p.has("--breakdown")) {
+        var.breakdown.add(gt, fused->depth_m, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi, truth);
+      }
       std::printf("  | %s fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  superpixels %d/%d", var.name.c_str(),
                   100 * fd.mean(), 100 * fd.coverage(), fused->model_points, fused->confident_points,
                   fused->dynamic_points, dyn->dynamic_superpixels, dyn->superpixels);
@@ -260,6 +333,7 @@ int main(int argc, char** argv) {
                   100 * var.dynamics.false_positive_rate(), var.dynamics.static_pixels);
     }
     std::printf("[%s] max model points %zu\n", var.name.c_str(), var.max_model);
+    if (p.has("--breakdown")) var.breakdown.print(var.name);
     const pipeline::StageBase* timed[2] = {var.stages.dynamics.get(), var.stages.fusion.get()};
     std::vector<double> sum_ms;
     for (std::size_t k = 0; k < var.cpu_ms[0].size(); ++k) sum_ms.push_back(var.cpu_ms[0][k] + var.cpu_ms[1][k]);

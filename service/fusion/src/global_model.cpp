@@ -43,6 +43,7 @@ ModelPoint new_point(const Eigen::Vector3f& m, float grey, std::uint8_t dynamic)
   p.dynamic = dynamic;
   p.measured = 1;
   p.on_map = 1;
+  p.fresh = 1;
   return p;
 }
 
@@ -279,7 +280,6 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   const int w = size_.width, h = size_.height, sc = scale_;
   const std::uint16_t min_conf = config_.min_confidence;
 
-  for (ModelPoint& p : points_) p.age = saturating_inc(p.age);
 
   for (int v = 0; v < h; ++v) {
     const float* drow = disp_.ptr<float>(v);
@@ -341,45 +341,52 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     }
   }
 
-  // Superpixel labels hold for every point on them, measured or not; points out of view keep theirs.
-  for (ModelPoint& p : points_) {
-    if (!dynamic.empty() && p.measured == 0 && p.on_map != 0) {
-      const float inv_z = 1.0f / p.p_cam.z();
-      const int u = round_px(fx * p.p_cam.x() * inv_z + cx), v = round_px(fx * p.p_cam.y() * inv_z + cy);
-      if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v * sc, u * sc) != 0 ? 1 : 0;
+  // The soft reset; points that were there before this frame age by one.
+  auto survives = [&](ModelPoint& p) {
+    if (p.fresh != 0) {
+      p.fresh = 0;
+    } else {
+      p.age = saturating_inc(p.age);
     }
-    bool keep = true;
     if (p.drop != 0) {
       ++stats_.dropped_hidden;  // contradicted by a measurement outside the VOI
-      keep = false;
-    } else if (!config_.voi.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z())) {
-      ++stats_.dropped_voi;
-      keep = false;
-    } else if (p.dynamic != 0 && p.measured == 0) {
-      ++stats_.dropped_dynamic;  // artefacts of moving objects do not stay behind them
-      keep = false;
-    } else if (p.confidence < min_conf && p.age >= config_.confirm_within_frames) {
-      ++stats_.dropped_unconfirmed;
-      keep = false;
-    } else if (p.unseen > config_.max_unseen_frames) {
-      ++stats_.dropped_unseen;
-      keep = false;
+      return false;
     }
-    p.drop = keep ? 0 : 1;
-  }
+    if (!config_.voi.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z())) {
+      ++stats_.dropped_voi;
+      return false;
+    }
+    if (p.dynamic != 0 && p.measured == 0) {
+      ++stats_.dropped_dynamic;  // artefacts of moving objects do not stay behind them
+      return false;
+    }
+    if (p.confidence < min_conf && p.age >= config_.confirm_within_frames) {
+      ++stats_.dropped_unconfirmed;
+      return false;
+    }
+    if (p.unseen > config_.max_unseen_frames) {
+      ++stats_.dropped_unseen;
+      return false;
+    }
+    return true;
+  };
   // The survivors are stored in the order of their pixels (the points off the map after them),
   // so that next frame's per-pixel passes walk the model nearly in memory order.
   next_.clear();
   for (int v = 0; v < h; ++v) {
     const int* mrow = fusion_map_.ptr<int>(v);
+    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v * sc);
     for (int u = 0; u < w; ++u) {
-      if (mrow[u] >= 0 && points_[static_cast<std::size_t>(mrow[u])].drop == 0) {
-        next_.push_back(points_[static_cast<std::size_t>(mrow[u])]);
-      }
+      if (mrow[u] < 0) continue;
+      ModelPoint& p = points_[static_cast<std::size_t>(mrow[u])];
+      // Superpixel labels hold for every point on them, measured or not (an unmeasured point has
+      // not moved since the map was built: its pixel is this one); points out of view keep theirs.
+      if (dynrow != nullptr && p.measured == 0) p.dynamic = dynrow[u * sc] != 0 ? 1 : 0;
+      if (survives(p)) next_.push_back(p);
     }
   }
-  for (const ModelPoint& p : points_) {
-    if (p.on_map == 0 && p.drop == 0) next_.push_back(p);
+  for (ModelPoint& p : points_) {
+    if (p.on_map == 0 && survives(p)) next_.push_back(p);
   }
   points_.swap(next_);
 

@@ -33,6 +33,7 @@ struct ModelPoint {
   std::uint8_t measured = 0;        ///< fused with (or created from) a measurement this frame
   std::uint8_t drop = 0;            ///< to be removed (contradicted by a measurement outside the VOI, soft reset)
   std::uint8_t on_map = 0;          ///< the fusion map associates it with a pixel this frame
+  std::uint8_t fresh = 0;           ///< created this frame (it does not age until the next one)
 };
 
 /// \brief Counters of the last frame, for tests and diagnostics.
