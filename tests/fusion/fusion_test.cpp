@@ -305,5 +305,124 @@ TEST(Fusion, BadInputIsAnError) {
   EXPECT_TRUE(s.fusion->process(FusionStageInput{f.input(), &*dyn0}).ok());
 }
 
+TEST(Fusion, HalfResolutionModelHoldsOnePointPerBlockAndDrawsTheDepthAtInputSize) {
+  FusionConfig config;
+  ASSERT_EQ(config.model_downscale, 2);
+  FusionStages s = make_fusion_stages(config, 100, 100);
+  const cv::Mat grey = test::textured_image(kW, kH, 13);
+  Result<FusedFrame> out = FusedFrame{};
+  for (int k = 0; k < 5; ++k) {
+    out = run(s, make_frame(k, grey, plane_disparity(3.0)));
+    ASSERT_TRUE(out.ok()) << out.error().message;
+    // One point per 2x2 block, nothing more.
+    EXPECT_EQ(s.fusion->model().points().size(), static_cast<std::size_t>(kW / 2 * kH / 2)) << "frame " << k;
+  }
+  EXPECT_EQ(s.fusion->model().model_size(), cv::Size(kW / 2, kH / 2));
+  ASSERT_EQ(out->depth_m.size(), cv::Size(kW, kH));
+  double cov = 0;
+  EXPECT_LT(mean_relative_deviation(out->depth_m, 3.0, &cov), 1e-4);
+  EXPECT_EQ(cov, 1.0);
+  // The segmentation set's pixels are input pixels, each near the centre of its block.
+  ASSERT_EQ(out->points.size(), static_cast<std::size_t>(kW / 2 * kH / 2));
+  for (const SegmentationPoint& p : out->points) {
+    ASSERT_TRUE(p.pixel.x >= 0 && p.pixel.x < kW && p.pixel.y >= 0 && p.pixel.y < kH);
+    const float u = static_cast<float>(kF * p.p_cam.x() / p.p_cam.z() + kW / 2.0);
+    EXPECT_NEAR(p.pixel.x, u, 1.0);
+  }
+}
+
+TEST(Fusion, AnOddSizedInputLeavesItsLastRowAndColumnEmpty) {
+  constexpr int w = kW + 1, h = kH + 1;
+  FusionStages s = make_fusion_stages(FusionConfig{}, 100, 100);
+  const cv::Mat grey = test::textured_image(w, h, 14);
+  Result<FusedFrame> out = FusedFrame{};
+  for (int k = 0; k < 5; ++k) {
+    Frame f = make_frame(k, grey, cv::Mat(h, w, CV_32FC1, cv::Scalar(kF * kB / 3.0)));
+    f.rect.geometry.size = cv::Size(w, h);
+    f.disp.geometry = f.rect.geometry;
+    out = run(s, f);
+    ASSERT_TRUE(out.ok()) << out.error().message;
+  }
+  ASSERT_EQ(out->depth_m.size(), cv::Size(w, h));
+  EXPECT_EQ(cv::countNonZero(out->depth_m.col(w - 1)), 0);
+  EXPECT_EQ(cv::countNonZero(out->depth_m.row(h - 1)), 0);
+  EXPECT_EQ(cv::countNonZero(out->depth_m(cv::Rect(0, 0, w - 1, h - 1))), (w - 1) * (h - 1));
+}
+
+TEST(Fusion, ABlockAcrossADepthEdgeGivesNoMeasurement) {
+  FusionStages s = make_fusion_stages(FusionConfig{}, 100, 100);
+  const cv::Mat grey = test::textured_image(kW, kH, 15);
+  // Left of column 81 a plane at 2 m, from it on one at 3 m: the blocks of columns 80-81 straddle
+  // the edge (7.5 against 5 px).
+  cv::Mat d = plane_disparity(3.0);
+  d.colRange(0, 81).setTo(kF * kB / 2.0);
+  ASSERT_TRUE(run(s, make_frame(0, grey, d)).ok());
+  // A model pixel u_m is the input block whose centre is u = 2 u_m + 0.5: blocks 39 and 41 (centres
+  // 78.5, 82.5) have points, block 40 (80.5) none.
+  int at_39 = 0, at_40 = 0, at_41 = 0;
+  for (const ModelPoint& p : s.fusion->model().points()) {
+    ASSERT_TRUE(std::abs(p.p_cam.z() - 2.0f) < 1e-3f || std::abs(p.p_cam.z() - 3.0f) < 1e-3f) << p.p_cam.z();
+    const double u = kF * p.p_cam.x() / p.p_cam.z() + kW / 2.0;
+    at_39 += std::abs(u - 78.5) < 0.01;
+    at_40 += std::abs(u - 80.5) < 0.5;
+    at_41 += std::abs(u - 82.5) < 0.01;
+  }
+  EXPECT_EQ(at_39, kH / 2);
+  EXPECT_EQ(at_40, 0);
+  EXPECT_EQ(at_41, kH / 2);
+}
+
+TEST(Fusion, AnOutputStillHeldIsNeverOverwritten) {
+  FusionStages s = make_fusion_stages(FusionConfig{}, 100, 100);
+  const cv::Mat grey = test::textured_image(kW, kH, 16);
+  std::vector<cv::Mat> held_depth, held_dynamic, copies_depth, copies_dynamic;
+  for (int k = 0; k < 10; ++k) {
+    DynamicMap dyn;
+    auto out = run(s, make_frame(k, grey, plane_disparity(2.0 + 0.1 * k)), &dyn);
+    ASSERT_TRUE(out.ok()) << out.error().message;
+    if (k % 2 == 0) {  // every other frame's outputs are kept, the others dropped at once
+      held_depth.push_back(out->depth_m);
+      copies_depth.push_back(out->depth_m.clone());
+      held_dynamic.push_back(dyn.dynamic);
+      copies_dynamic.push_back(dyn.dynamic.clone());
+    }
+  }
+  // The kept depths differ from frame to frame: an overwrite would show.
+  ASSERT_GT(cv::norm(copies_depth[3], copies_depth[4], cv::NORM_INF), 0.0);
+  for (std::size_t i = 0; i < held_depth.size(); ++i) {
+    EXPECT_EQ(cv::norm(held_depth[i], copies_depth[i], cv::NORM_INF), 0.0) << "kept frame " << 2 * i;
+    EXPECT_EQ(cv::norm(held_dynamic[i], copies_dynamic[i], cv::NORM_INF), 0.0) << "kept frame " << 2 * i;
+  }
+}
+
+TEST(Fusion, TheFullResolutionModelStillWorks) {
+  FusionConfig config;
+  config.model_downscale = 1;
+  FusionStages s = make_fusion_stages(config, 100, 100);
+  const cv::Mat grey = test::textured_image(kW, kH, 17);
+  Result<FusedFrame> out = FusedFrame{};
+  for (int k = 0; k < 5; ++k) {
+    out = run(s, make_frame(k, grey, plane_disparity(2.5)));
+    ASSERT_TRUE(out.ok()) << out.error().message;
+  }
+  EXPECT_EQ(out->model_points, static_cast<std::size_t>(kW * kH));
+  double cov = 0;
+  EXPECT_LT(mean_relative_deviation(out->depth_m, 2.5, &cov), 1e-4);
+  EXPECT_EQ(cov, 1.0);
+}
+
+TEST(Fusion, BadModelDownscaleIsAnError) {
+  for (const int bad : {0, 3, -1}) {
+    FusionConfig config;
+    config.model_downscale = bad;
+    FusionStages s = make_fusion_stages(config, 100, 100);
+    const Frame f = make_frame(0, test::textured_image(kW, kH, 18), plane_disparity(3.0));
+    auto r = s.dynamics->process(f.input());
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput);
+    EXPECT_NE(r.error().message.find("model_downscale"), std::string::npos) << r.error().message;
+  }
+}
+
 }  // namespace
 }  // namespace sov::fusion
