@@ -224,9 +224,6 @@ void GlobalModel::build_fusion_map() {
       p.on_map = 1;
     }
   }
-  // A point off the map (outside the image, hidden, or beaten by a better point of its surface)
-  // cannot be tracked this frame; it is kept a while (it may come back), then dropped.
-  for (ModelPoint& p : points_) p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
 }
 
 void GlobalModel::associate_pixels(const cv::Mat& grey, const cv::Mat& disparity) {
@@ -348,6 +345,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     } else {
       p.age = saturating_inc(p.age);
     }
+    // A point off the map (outside the image, hidden, or beaten by a better point of its surface)
+    // cannot be tracked this frame; it is kept a while (it may come back), then dropped.
+    p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
     if (p.drop != 0) {
       ++stats_.dropped_hidden;  // contradicted by a measurement outside the VOI
       return false;
