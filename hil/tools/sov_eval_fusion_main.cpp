@@ -57,6 +57,7 @@ double percentile(std::vector<double> v, double p) {
 struct Breakdown {
   double n[3] = {0, 0, 0}, fused[3] = {0, 0, 0}, single[3] = {0, 0, 0}, signed_fused[3] = {0, 0, 0},
          outlier[3] = {0, 0, 0}, outlier_n[3] = {0, 0, 0}, signed_single[3] = {0, 0, 0};
+  double voi_px[2] = {0, 0}, voi_covered[2] = {0, 0};  ///< static / dynamic gt pixels in the VOI
   double bin_n[5] = {}, bin_single[5] = {}, bin_fused[5] = {}, bin_abs_single[5] = {}, bin_abs_fused[5] = {};
   void add(const cv::Mat& gt, const cv::Mat& fused_z, const cv::Mat& single_z, const cv::Mat& voi, const cv::Mat& dyn) {
     cv::Mat lo, hi;
@@ -66,7 +67,11 @@ struct Breakdown {
     for (int v = 0; v < gt.rows; ++v) {
       for (int u = 0; u < gt.cols; ++u) {
         const float g = gt.at<float>(v, u), f = fused_z.at<float>(v, u), sz = single_z.at<float>(v, u);
-        if (voi.at<std::uint8_t>(v, u) == 0 || !(g > 0) || !(f > 0)) continue;
+        if (voi.at<std::uint8_t>(v, u) == 0 || !(g > 0)) continue;
+        const int moving = (!dyn.empty() && dyn.at<std::uint8_t>(v, u) != 0) ? 1 : 0;
+        voi_px[moving] += 1;
+        voi_covered[moving] += f > 0 ? 1 : 0;
+        if (!(f > 0)) continue;
         const int c = (!dyn.empty() && dyn.at<std::uint8_t>(v, u) != 0) ? 2
                       : (hi.at<float>(v, u) - lo.at<float>(v, u) > 0.05f * g) ? 1 : 0;
         const double e = std::abs(f - g) / g;
@@ -98,6 +103,11 @@ struct Breakdown {
                   name.c_str(), b, b + 1, 100 * bin_n[b] / n[0], 100 * bin_abs_single[b] / bin_n[b],
                   100 * bin_single[b] / bin_n[b], 100 * bin_abs_fused[b] / bin_n[b], 100 * bin_fused[b] / bin_n[b]);
     }
+    std::printf("[%s] coverage of the VOI's static pixels %.1f %%, of its dynamic-object pixels %.1f %% (%.1f %% of "
+                "the VOI's pixels are dynamic)\n",
+                name.c_str(), voi_px[0] > 0 ? 100 * voi_covered[0] / voi_px[0] : 0.0,
+                voi_px[1] > 0 ? 100 * voi_covered[1] / voi_px[1] : 0.0,
+                100 * voi_px[1] / std::max(1.0, voi_px[0] + voi_px[1]));
     const char* names[3] = {"smooth static", "depth edge", "dynamic"};
     double total = n[0] + n[1] + n[2];
     for (int c = 0; c < 3; ++c) {

@@ -74,7 +74,10 @@ struct FusionConfig {
   float dynamic_grey_levels = 4.0f;
   int max_superpixels = 500;          ///< the paper: 500 a frame
   float dynamic_vote = 0.5f;          ///< a superpixel is dynamic when >= this share of its points are
-  int superpixel_max_width = 160;     ///< superpixels are computed on the image downscaled to this width
+  /// Superpixels are computed on the image downscaled to this width. 160 against 320 on
+  /// people_crossing seed 1 (sov-eval-fusion): recall 93.7 against 93.8 %, false positives 1.01
+  /// against 1.26 %, a quarter of the time (SLIC was ~5 ms of the 1280x720 frame).
+  int superpixel_max_width = 160;
   int superpixel_iterations = 4;      ///< SLIC iterations
   float superpixel_compactness = 30;  ///< grey levels that weigh as much as one grid step of distance
   /// Disparity (px at input resolution) that weighs as much as one grey level in the superpixel

@@ -64,8 +64,8 @@ class DynamicsStage final : public pipeline::Stage<FusionInput, DynamicMap> {
   DynamicsStage(std::shared_ptr<GlobalModel> model, double budget_ms);
   ~DynamicsStage() override;
   Result<DynamicMap> process(const FusionInput& in) override;
-  /// CV_8U of the last frame, for diagnostics: 255 where a measurement was a dynamic candidate
-  /// before the superpixel vote.
+  /// CV_8U of the last frame at the model's size (GlobalModel::model_size), for diagnostics: 255
+  /// where a measurement was a dynamic candidate before the superpixel vote.
   const cv::Mat& candidates() const;
 
  private:
