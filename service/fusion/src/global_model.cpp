@@ -9,6 +9,8 @@
 #include <limits>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 namespace sov::fusion {
 
 namespace {
@@ -41,6 +43,7 @@ ModelPoint new_point(const Eigen::Vector3f& m, float grey, std::uint8_t dynamic)
   p.dynamic = dynamic;
   p.measured = 1;
   p.on_map = 1;
+  p.fresh = 1;
   return p;
 }
 
@@ -51,6 +54,14 @@ std::uint16_t saturating_inc(std::uint16_t v) {
 }
 
 }  // namespace
+
+cv::Mat reuse_output(cv::Mat& keep, cv::Size size, int type) {
+  // Reused only when nobody else holds it (the consumer dropped last frame's): a fresh image of
+  // megabytes a frame costs page faults, and the caller overwrites every pixel anyway.
+  const bool free = keep.u != nullptr && keep.u->refcount == 1 && keep.size() == size && keep.type() == type;
+  if (!free) keep = cv::Mat(size, type);
+  return keep;
+}
 
 Status validate_input(const FusionInput& in) {
   if (in.frame == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no rectified frame");
@@ -86,9 +97,19 @@ Status GlobalModel::predict(const FusionInput& in) {
   if (predicted_ && f.index == predicted_index_ && f.t == predicted_t_) return {};
 
   stats_ = ModelFrameStats{};
-  const cv::Size size = f.geometry.size;
-  if (size != size_) {
+  const int scale = config_.model_downscale;
+  if (scale != 1 && scale != 2) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: model_downscale must be 1 or 2, not " + std::to_string(scale));
+  }
+  const cv::Size input = f.geometry.size;
+  const cv::Size size(input.width / scale, input.height / scale);
+  if (size.width < 2 || size.height < 2) {
+    return make_error(ErrorCode::kInvalidInput, "fusion: image too small for model_downscale " + std::to_string(scale));
+  }
+  if (input != input_size_ || scale != scale_) {
     // A new resolution (or the first frame): the buffers are sized once per resolution.
+    input_size_ = input;
+    scale_ = scale;
     size_ = size;
     clear();
     capacity_ = static_cast<std::size_t>(std::max(1.0f, config_.capacity_per_pixel) *
@@ -99,12 +120,19 @@ Status GlobalModel::predict(const FusionInput& in) {
     zbuf_.create(size, CV_32FC1);
     colour_diff_.create(size, CV_32FC1);
     assoc_.create(size, CV_8UC1);
+    splat_.create(size, CV_32FC1);
+    if (scale > 1) {
+      grey_.create(size, CV_8UC1);
+      disp_.create(size, CV_32FC1);
+    }
   }
-  fx_ = static_cast<float>(f.geometry.f_px);
+  // A model pixel's centre is the centre of its input block: input x = scale * (x_m + 0.5) - 0.5.
+  const float s = static_cast<float>(scale);
+  fx_ = static_cast<float>(f.geometry.f_px) / s;
   inv_f_ = 1.0f / fx_;
-  cx_ = static_cast<float>(f.geometry.cx);
-  cy_ = static_cast<float>(f.geometry.cy);
-  fb_ = static_cast<float>(f.geometry.f_px * f.geometry.baseline_m);
+  cx_ = (static_cast<float>(f.geometry.cx) + 0.5f) / s - 0.5f;
+  cy_ = (static_cast<float>(f.geometry.cy) + 0.5f) / s - 0.5f;
+  fb_ = static_cast<float>(f.geometry.f_px * f.geometry.baseline_m) / s;
   if (motion_trusted(in.motion, config_.min_motion_confidence)) {
     T_curr_prev_ = in.motion->T_curr_prev.matrix().cast<float>();
     const Eigen::Matrix3f R = T_curr_prev_.topLeftCorner<3, 3>();
@@ -119,19 +147,52 @@ Status GlobalModel::predict(const FusionInput& in) {
     }
     clear();
   }
-  build_fusion_map(f.geometry);
-  associate_pixels(f.left_grey, in.disparity->disparity);
+  reduce_inputs(f.left_grey, in.disparity->disparity);
+  build_fusion_map();
+  associate_pixels(grey_, disp_);
   predicted_ = true;
   predicted_index_ = f.index;
   predicted_t_ = f.t;
   return {};
 }
 
-void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
+void GlobalModel::reduce_inputs(const cv::Mat& grey, const cv::Mat& disparity) {
+  if (scale_ == 1) {
+    grey_ = grey;  // headers: the frame outlives predict() and fuse()
+    disp_ = disparity;
+    return;
+  }
+  // The mean of each 2x2 block (an odd last row / column of the input is left out).
+  const cv::Rect even(0, 0, 2 * size_.width, 2 * size_.height);
+  cv::resize(grey(even), grey_, size_, 0, 0, cv::INTER_AREA);
+  const float spread = config_.max_block_spread_px;
+  for (int v = 0; v < size_.height; ++v) {
+    const float* r0 = disparity.ptr<float>(2 * v);
+    const float* r1 = disparity.ptr<float>(2 * v + 1);
+    float* out = disp_.ptr<float>(v);
+    for (int u = 0; u < size_.width; ++u) {
+      const float d[4] = {r0[2 * u], r0[2 * u + 1], r1[2 * u], r1[2 * u + 1]};
+      // Branch-free, so the loop vectorizes: invalid samples count nowhere.
+      float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+      int n = 0;
+      for (const float x : d) {
+        const bool ok = x > 0;
+        sum += ok ? x : 0.0f;
+        lo = std::min(lo, ok ? x : std::numeric_limits<float>::max());
+        hi = std::max(hi, ok ? x : 0.0f);
+        n += ok ? 1 : 0;
+      }
+      // Half of the block at least, on one surface; the mean halves for the model's pixel size.
+      out[u] = n >= 2 && hi - lo <= spread ? 0.5f * sum / static_cast<float>(n) : 0.0f;
+    }
+  }
+}
+
+void GlobalModel::build_fusion_map() {
   fusion_map_.setTo(-1);
   zbuf_.setTo(std::numeric_limits<float>::infinity());
-  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
-  const int w = g.size.width, h = g.size.height;
+  const float fx = fx_, cx = cx_, cy = cy_;
+  const int w = size_.width, h = size_.height;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     ModelPoint& p = points_[i];
     p.measured = 0;
@@ -163,9 +224,6 @@ void GlobalModel::build_fusion_map(const pipeline::RectifiedGeometry& g) {
       p.on_map = 1;
     }
   }
-  // A point off the map (outside the image, hidden, or beaten by a better point of its surface)
-  // cannot be tracked this frame; it is kept a while (it may come back), then dropped.
-  for (ModelPoint& p : points_) p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
 }
 
 void GlobalModel::associate_pixels(const cv::Mat& grey, const cv::Mat& disparity) {
@@ -215,25 +273,25 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   if (!dynamic.empty() && (dynamic.type() != CV_8UC1 || dynamic.size() != g.size)) {
     return make_error(ErrorCode::kInvalidInput, "fusion: dynamic map must be CV_8UC1 of the frame's size");
   }
-  const float fx = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
-  const int w = g.size.width, h = g.size.height;
+  const float fx = fx_, cx = cx_, cy = cy_;
+  const int w = size_.width, h = size_.height, sc = scale_;
   const std::uint16_t min_conf = config_.min_confidence;
 
-  for (ModelPoint& p : points_) p.age = saturating_inc(p.age);
 
   for (int v = 0; v < h; ++v) {
-    const float* drow = in.disparity->disparity.ptr<float>(v);
-    const std::uint8_t* grow = f.left_grey.ptr<std::uint8_t>(v);
+    const float* drow = disp_.ptr<float>(v);
+    const std::uint8_t* grow = grey_.ptr<std::uint8_t>(v);
     int* mrow = fusion_map_.ptr<int>(v);
     const std::uint8_t* arow = assoc_.ptr<std::uint8_t>(v);
-    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v);
+    // The dynamic map is at input size: a model pixel reads its block's top-left pixel.
+    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v * sc);
     for (int u = 0; u < w; ++u) {
       const auto a = static_cast<Association>(arow[u]);
       if (a == Association::kNoMeasurement) continue;
       const Eigen::Vector3f m = measurement(u, v, drow[u]).p_cam;
       const bool in_voi = config_.voi.contains(m.x(), m.y(), m.z());
       const float grey = grow[u];
-      const std::uint8_t dyn = (dynrow != nullptr && dynrow[u] != 0) ? 1 : 0;
+      const std::uint8_t dyn = (dynrow != nullptr && dynrow[u * sc] != 0) ? 1 : 0;
       const int idx = mrow[u];
       if (idx < 0) {
         if (!in_voi) continue;
@@ -280,45 +338,55 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     }
   }
 
-  // Superpixel labels hold for every point on them, measured or not; points out of view keep theirs.
-  for (ModelPoint& p : points_) {
-    if (!dynamic.empty() && p.measured == 0 && p.on_map != 0) {
-      const float inv_z = 1.0f / p.p_cam.z();
-      const int u = round_px(fx * p.p_cam.x() * inv_z + cx), v = round_px(fx * p.p_cam.y() * inv_z + cy);
-      if (u >= 0 && v >= 0 && u < w && v < h) p.dynamic = dynamic.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
+  // The soft reset; points that were there before this frame age by one.
+  auto survives = [&](ModelPoint& p) {
+    if (p.fresh != 0) {
+      p.fresh = 0;
+    } else {
+      p.age = saturating_inc(p.age);
     }
-    bool keep = true;
+    // A point off the map (outside the image, hidden, or beaten by a better point of its surface)
+    // cannot be tracked this frame; it is kept a while (it may come back), then dropped.
+    p.unseen = p.on_map != 0 ? 0 : saturating_inc(p.unseen);
     if (p.drop != 0) {
       ++stats_.dropped_hidden;  // contradicted by a measurement outside the VOI
-      keep = false;
-    } else if (!config_.voi.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z())) {
-      ++stats_.dropped_voi;
-      keep = false;
-    } else if (p.dynamic != 0 && p.measured == 0) {
-      ++stats_.dropped_dynamic;  // artefacts of moving objects do not stay behind them
-      keep = false;
-    } else if (p.confidence < min_conf && p.age >= config_.confirm_within_frames) {
-      ++stats_.dropped_unconfirmed;
-      keep = false;
-    } else if (p.unseen > config_.max_unseen_frames) {
-      ++stats_.dropped_unseen;
-      keep = false;
+      return false;
     }
-    p.drop = keep ? 0 : 1;
-  }
+    if (!config_.voi.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z())) {
+      ++stats_.dropped_voi;
+      return false;
+    }
+    if (p.dynamic != 0 && p.measured == 0) {
+      ++stats_.dropped_dynamic;  // artefacts of moving objects do not stay behind them
+      return false;
+    }
+    if (p.confidence < min_conf && p.age >= config_.confirm_within_frames) {
+      ++stats_.dropped_unconfirmed;
+      return false;
+    }
+    if (p.unseen > config_.max_unseen_frames) {
+      ++stats_.dropped_unseen;
+      return false;
+    }
+    return true;
+  };
   // The survivors are stored in the order of their pixels (the points off the map after them),
   // so that next frame's per-pixel passes walk the model nearly in memory order.
   next_.clear();
   for (int v = 0; v < h; ++v) {
     const int* mrow = fusion_map_.ptr<int>(v);
+    const std::uint8_t* dynrow = dynamic.empty() ? nullptr : dynamic.ptr<std::uint8_t>(v * sc);
     for (int u = 0; u < w; ++u) {
-      if (mrow[u] >= 0 && points_[static_cast<std::size_t>(mrow[u])].drop == 0) {
-        next_.push_back(points_[static_cast<std::size_t>(mrow[u])]);
-      }
+      if (mrow[u] < 0) continue;
+      ModelPoint& p = points_[static_cast<std::size_t>(mrow[u])];
+      // Superpixel labels hold for every point on them, measured or not (an unmeasured point has
+      // not moved since the map was built: its pixel is this one); points out of view keep theirs.
+      if (dynrow != nullptr && p.measured == 0) p.dynamic = dynrow[u * sc] != 0 ? 1 : 0;
+      if (survives(p)) next_.push_back(p);
     }
   }
-  for (const ModelPoint& p : points_) {
-    if (p.on_map == 0 && p.drop == 0) next_.push_back(p);
+  for (ModelPoint& p : points_) {
+    if (p.on_map == 0 && survives(p)) next_.push_back(p);
   }
   points_.swap(next_);
 
@@ -326,8 +394,11 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   result.t = f.t;
   result.index = f.index;
   result.model_reset = stats_.reset;
-  result.depth_m = cv::Mat::zeros(g.size, CV_32FC1);
+  splat_.setTo(0);
   result.points.reserve(points_.size());
+  // The segmentation set's pixels are at input size: model coordinate x is input s * (x + 0.5) - 0.5.
+  const float s = static_cast<float>(sc), s_off = 0.5f * s - 0.5f;
+  const int wi = g.size.width, hi = g.size.height;
   for (ModelPoint& p : points_) {
     const float z = p.p_cam.z();
     const bool confident = p.confidence >= min_conf;
@@ -343,25 +414,44 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     // has a better point of its surface on its pixel) and would show through what stands in front.
     if (p.on_map == 0 || u < 0 || v < 0 || u >= w || v >= h) continue;
     if (confident) {
-      // A point stands for the surface patch its first pixel saw (z0 / f wide): drawn with that
-      // footprint (half a pixel more for the rounding of its position), so a surface seen from
+      // A point stands for the surface patch its first model pixel saw (z0 / f wide): drawn with
+      // that footprint (half a pixel more for the rounding of its position), so a surface seen from
       // nearer than when it was first measured stays closed instead of breaking into dots.
       const float hs = std::min(kMaxSplatHalfPx, 0.5f * p.z_created / z + 0.25f);
       const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))), u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
       const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))), v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
       for (int vv = v0; vv <= v1; ++vv) {
-        float* drow = result.depth_m.ptr<float>(vv);
+        float* drow = splat_.ptr<float>(vv);
         for (int uu = u0; uu <= u1; ++uu) {
           if (drow[uu] == 0 || z < drow[uu]) drow[uu] = z;
         }
       }
     }
     if ((confident && p.dynamic == 0) || p.dynamic != 0) {
-      result.points.push_back(SegmentationPoint{p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0, {u, v}});
+      result.points.push_back(SegmentationPoint{
+          p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0,
+          {std::clamp(round_px(s * uf + s_off), 0, wi - 1), std::clamp(round_px(s * vf + s_off), 0, hi - 1)}});
     }
   }
+  // The fused depth at input size: each model pixel is its sc x sc block (an odd last row or
+  // column of the input, outside every block, stays 0).
+  result.depth_m = reuse_output(depth_out_, g.size, CV_32FC1);
+  for (int v = 0; v < hi; ++v) {
+    float* orow = result.depth_m.ptr<float>(v);
+    if (v / sc >= h) {
+      std::fill(orow, orow + wi, 0.0f);
+      continue;
+    }
+    const float* srow = splat_.ptr<float>(v / sc);
+    if (sc == 2) {
+      for (int u = 0; u < w; ++u) orow[2 * u] = orow[2 * u + 1] = srow[u];
+    } else {
+      std::copy(srow, srow + w, orow);
+    }
+    std::fill(orow + w * sc, orow + wi, 0.0f);
+  }
   result.model_points = points_.size();
-  f.left_grey.copyTo(prev_grey_);
+  grey_.copyTo(prev_grey_);
   return result;
 }
 

@@ -26,6 +26,13 @@ struct VolumeOfInterest {
 /// \brief Every parameter of the two stages.
 struct FusionConfig {
   VolumeOfInterest voi;
+  /// The model and its fusion map are kept at the input resolution divided by this (1 or 2): at 2
+  /// one point stands for a 2x2 pixel block (4x fewer points to move, project and merge), measured
+  /// by the block's mean disparity; the outputs (fused depth, dynamic map) stay at input size.
+  int model_downscale = 2;
+  /// A 2x2 block whose valid disparities spread more than this (px at input resolution) straddles
+  /// a depth edge, where stereo mixes foreground and background: it gives no measurement.
+  float max_block_spread_px = 1.0f;
   /// Model point and measurement fuse when closer than this (the paper: 0.20 m, the depth accuracy
   /// of its rig at 5 m).
   float merge_distance_m = 0.20f;
@@ -67,7 +74,10 @@ struct FusionConfig {
   float dynamic_grey_levels = 4.0f;
   int max_superpixels = 500;          ///< the paper: 500 a frame
   float dynamic_vote = 0.5f;          ///< a superpixel is dynamic when >= this share of its points are
-  int superpixel_max_width = 320;     ///< superpixels are computed on the image downscaled to this width
+  /// Superpixels are computed on the image downscaled to this width. 160 against 320 on
+  /// people_crossing seed 1 (sov-eval-fusion): recall 93.7 against 93.8 %, false positives 1.01
+  /// against 1.26 %, a quarter of the time (SLIC was ~5 ms of the 1280x720 frame).
+  int superpixel_max_width = 160;
   int superpixel_iterations = 4;      ///< SLIC iterations
   float superpixel_compactness = 30;  ///< grey levels that weigh as much as one grid step of distance
   /// Disparity (px at input resolution) that weighs as much as one grey level in the superpixel
