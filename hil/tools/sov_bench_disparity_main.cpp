@@ -46,17 +46,20 @@ struct Variant {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser p("sov-bench-disparity", "REC [--frames N] [--repeat K] [--compare-full]",
+  cli::Parser p("sov-bench-disparity", "REC [--frames N] [--repeat K] [--compare-full] [--compare-refine]",
                 "Times the disparity stage (default configuration) on the rectified frames of REC at\n"
                 "the recording's resolution and prints the median and p95 ms per frame, the number of\n"
                 "OpenCV threads and the median process CPU time (all threads: on a shared, loaded\n"
                 "machine the wall time grows, the CPU time hardly). --compare-full also times the\n"
-                "full-resolution matcher, interleaved frame by frame so both see the same load.\n"
+                "full-resolution matcher, --compare-refine the stage with the former sub-pixel step (7 px box,\n"
+                "no blur, texture >= 1, steps <= 0.5 px) and without one, interleaved frame by frame so\n"
+                "all see the same load.\n"
                 "Exit 2 on a bad input.");
   p.set_positionals("REC", 1, 1);
   p.add_option("--frames", "N", "use the first N frames (default: all)");
   p.add_option("--repeat", "K", "run each frame K times (default 1)");
   p.add_switch("--compare-full", "also time half_resolution = false");
+  p.add_switch("--compare-refine", "also time the former sub-pixel step and none");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   auto frames_opt = p.int_value("--frames", 1, 1'000'000);
   auto repeat_opt = p.int_value("--repeat", 1, 1000);
@@ -84,6 +87,17 @@ int main(int argc, char** argv) {
     pipeline::DisparityConfig full;
     full.half_resolution = false;
     variants.push_back(std::make_unique<Variant>("full-resolution", full));
+  }
+  if (p.has("--compare-refine")) {
+    pipeline::DisparityConfig former;
+    former.refine_window = 7;
+    former.refine_blur_sigma = 0.0f;
+    former.refine_min_texture = 1.0f;
+    former.refine_max_step_px = 0.5f;
+    variants.push_back(std::make_unique<Variant>("former-refine", former));
+    pipeline::DisparityConfig none;
+    none.refine_window = 0;
+    variants.push_back(std::make_unique<Variant>("no-refine", none));
   }
   cv::Size size;
   for (std::size_t i = 0; i < n; ++i) {

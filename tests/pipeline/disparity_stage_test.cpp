@@ -108,7 +108,7 @@ TEST(DisparityStage, RecoversSubPixelDisparityOfPlanes) {
                 e.median, e.p95, 100 * e.valid);
     EXPECT_GT(e.valid, 0.95) << "d0 " << d0 << " slope " << slope;
     // Sub-pixel: the median error is well below the 0.5 px of an integer matcher (measured
-    // 0.13/0.06/0.04 px median, 0.57/0.45/0.52 px p95).
+    // 0.037/0.041/0.038 px median, 0.11/0.15/0.16 px p95).
     EXPECT_LT(e.median, 0.2) << "d0 " << d0 << " slope " << slope;
     EXPECT_LT(e.p95, 0.75) << "d0 " << d0 << " slope " << slope;
   }
@@ -251,6 +251,92 @@ TEST(DisparityStage, FindsANearObstacleAtOneMetreOnTheDeviceRig) {
     std::vector<float> v(inside.begin<float>(), inside.end<float>());
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     EXPECT_NEAR(f * b / v[v.size() / 2], z, 0.01) << "metres";
+  }
+}
+
+}  // namespace
+}  // namespace sov::pipeline
+
+namespace sov::pipeline {
+namespace {
+
+/// A ground-like pair: disparity d(v) = d0 + slope * v grows down the rows (the ground plane ahead),
+/// a weak, smooth texture (Gaussian-blurred noise) and independent pixel noise in each image, as on
+/// the simulator's ground (pixel noise ~1.7 grey levels, about as large as the texture's gradient).
+Scene make_ground(int w, int h, float d0, float slope, double texture_sigma_px, double texture_grey,
+                  double noise_grey, std::uint64_t seed) {
+  const int margin = 256;
+  cv::RNG rng(seed);
+  cv::Mat tex(h, w + 2 * margin, CV_32FC1);
+  rng.fill(tex, cv::RNG::NORMAL, 0.0, 1.0);
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), texture_sigma_px);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(tex, mean, sd);
+  tex = (tex - mean[0]) * (texture_grey / sd[0]) + 120.0;
+  Scene s{cv::Mat(h, w, CV_32FC1), cv::Mat(h, w, CV_32FC1), cv::Mat(h, w, CV_32FC1)};
+  for (int v = 0; v < h; ++v) {
+    const float d = d0 + slope * static_cast<float>(v);
+    const float* t = tex.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      const float x = static_cast<float>(u + margin) + d;  // right column u sees left column u + d
+      const int x0 = static_cast<int>(std::floor(x));
+      const float a = x - static_cast<float>(x0);
+      s.left.at<float>(v, u) = t[u + margin];
+      s.right.at<float>(v, u) = (1 - a) * t[x0] + a * t[x0 + 1];
+      s.truth.at<float>(v, u) = d;
+    }
+  }
+  cv::Mat noise(h, w, CV_32FC1);
+  for (cv::Mat* img : {&s.left, &s.right}) {
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, noise_grey);
+    *img += noise;
+    img->convertTo(*img, CV_8U);
+  }
+  return s;
+}
+
+/// Median of the signed errors (estimate - truth) over the pixels of `roi` with a disparity.
+double signed_median_error(const cv::Mat& est, const cv::Mat& truth, cv::Rect roi) {
+  std::vector<double> e;
+  for (int v = roi.y; v < roi.y + roi.height; ++v)
+    for (int u = roi.x; u < roi.x + roi.width; ++u)
+      if (est.at<float>(v, u) > 0.0f) e.push_back(est.at<float>(v, u) - truth.at<float>(v, u));
+  if (e.empty()) return 1e9;
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+TEST(DisparityStage, NoSystematicBiasOnAWeaklyTexturedGroundPlane) {
+  // SGBM_3WAY's only vertical path runs top-down: on weak texture its smoothness term makes the
+  // estimate lag a disparity that grows down the rows, biasing it low (the simulated street's
+  // ground: -0.3 px at 30-45 px). The sub-pixel step must take that out.
+  DisparityConfig former;  // the sub-pixel step before the fix: 7 px box, no blur, steps <= 0.5 px
+  former.refine_window = 7;
+  former.refine_blur_sigma = 0.0f;
+  former.refine_min_texture = 1.0f;
+  former.refine_max_step_px = 0.5f;
+  DisparityStage stage(DisparityConfig{}, 1e9), old_stage(former, 1e9);
+  const int w = 640, h = 360;
+  const cv::Rect interior(48, 16, w - 64, h - 32);
+  // The simulator's ground slope (0.094 px per row at full resolution), two weak textures
+  // (blur sigma px, grey levels standard deviation).
+  const float d0 = 20.0f, slope = 0.094f;
+  for (const auto& [ts, tg] : {std::pair{3.0, 4.0}, std::pair{6.0, 8.0}}) {
+    const Scene s = make_ground(w, h, d0, slope, ts, tg, 1.7, 5);
+    auto out = stage.process(frame_of(s));
+    auto old_out = old_stage.process(frame_of(s));
+    ASSERT_TRUE(out.ok() && old_out.ok());
+    const double bias = signed_median_error(out->disparity, s.truth, interior);
+    const double old_bias = signed_median_error(old_out->disparity, s.truth, interior);
+    const Errors e = errors_in(out->disparity, s.truth, interior);
+    std::printf("ground texture %.0f px / %.0f grey: signed median error %+.3f px (former step %+.3f px), "
+                "|error| median %.3f p95 %.3f, %.1f %% valid\n",
+                ts, tg, bias, old_bias, e.median, e.p95, 100 * e.valid);
+    // The scene provokes the bias: measured -0.13 / -0.16 px with the former step ...
+    EXPECT_LT(old_bias, -0.08) << "texture " << ts << " px / " << tg << " grey";
+    // ... and -0.023 / -0.017 px with the current one; the bound is below half the former bias.
+    EXPECT_LT(std::fabs(bias), 0.06) << "texture " << ts << " px / " << tg << " grey";
+    EXPECT_GT(e.valid, 0.95);
   }
 }
 

@@ -123,8 +123,11 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
     out.geometry = in.geometry;
     out.disparity =
         config_.half_resolution ? upsample_disparity_x2(match_disp_, small_left_, l) : match_disp_.clone();
-    if (config_.refine_window > 0)
-      refine_subpixel(out.disparity, l, r, config_.refine_window, refine_work_, refine_sums_);
+    if (config_.refine_window > 0) {
+      const RefineParams params{config_.refine_window, config_.refine_blur_sigma, config_.refine_min_texture,
+                                config_.refine_max_step_px};
+      refine_subpixel(out.disparity, l, r, params, refine_);
+    }
     if (config_.fill_max_gap_px > 0)
       fill_small_row_gaps(out.disparity, config_.fill_max_gap_px, config_.fill_max_step_px);
     return out;
@@ -185,21 +188,39 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
   return out;
 }
 
-void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& work, cv::Mat& sums) {
+void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey,
+                     const RefineParams& params, RefineBuffers& buf) {
   CV_Assert(disparity.type() == CV_32FC1 && left_grey.type() == CV_8UC1 && right_grey.type() == CV_8UC1);
   CV_Assert(disparity.size() == left_grey.size() && left_grey.size() == right_grey.size());
+  CV_Assert(params.window > 0 && params.blur_sigma >= 0.0f && params.max_step_px > 0.0f);
   const int w = disparity.cols, h = disparity.rows;
   if (w < 3) return;
+  // Both images are smoothed alike (an equal blur does not move the match): on weakly textured
+  // surfaces the pixel noise (~1.7 grey levels on the simulator) is as large as the texture's
+  // gradient, inflates sum(g g) and so shrinks every step towards SGM's estimate, which on a
+  // slanted surface is biased (SGBM_3WAY's only vertical path runs top-down and lags the
+  // disparity growing down the ground plane: -0.3 px at 30-45 px).
+  left_grey.convertTo(buf.left, CV_32F);
+  right_grey.convertTo(buf.right, CV_32F);
+  if (params.blur_sigma > 0.0f) {
+    const int k = 2 * static_cast<int>(std::ceil(2.0f * params.blur_sigma)) + 1;  // +- 2 sigma
+    cv::GaussianBlur(buf.left, buf.left_smooth, cv::Size(k, k), params.blur_sigma, params.blur_sigma,
+                     cv::BORDER_REPLICATE);
+    cv::GaussianBlur(buf.right, buf.right_smooth, cv::Size(k, k), params.blur_sigma, params.blur_sigma,
+                     cv::BORDER_REPLICATE);
+  } else {
+    buf.left.copyTo(buf.left_smooth);
+    buf.right.copyTo(buf.right_smooth);
+  }
   // Reused between frames of one size: fresh large buffers cost a page fault per 4 KiB each frame.
   // Channels: g * e and g * g, box-filtered in one pass.
-  work.create(h, w, CV_32FC2);
+  buf.products.create(h, w, CV_32FC2);
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     std::vector<float> warped(static_cast<std::size_t>(w));
     for (int v = rows.start; v < rows.end; ++v) {
       const float* d = disparity.ptr<float>(v);
-      const std::uint8_t* r = right_grey.ptr<std::uint8_t>(v);
-      const std::uint8_t* l = left_grey.ptr<std::uint8_t>(v);
+      const float* r = buf.right_smooth.ptr<float>(v);
+      const float* l = buf.left_smooth.ptr<float>(v);
       // The right image warped into the left one by the current disparity: R(u - d(u)), linear.
       for (int u = 0; u < w; ++u) {
         const float x =
@@ -208,33 +229,34 @@ void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat
         const float a = x - static_cast<float>(x0);
         warped[static_cast<std::size_t>(u)] = (1.0f - a) * r[x0] + a * r[x0 + 1];
       }
-      // Per pixel: g = dR/du of the warped image (central difference), e = warped - left. With
-      // d = d0 + delta, R(u - d) ~ warped - delta * g, so the least-squares delta over a box is
-      // sum(g e) / sum(g g).
-      float* pw = work.ptr<float>(v);
+      // Per pixel: g = dI/du (central differences, the mean of the warped right and the left
+      // image's: less noise than either), e = warped - left. With d = d0 + delta,
+      // R(u - d) ~ warped - delta * g, so the least-squares delta over a box is sum(g e) / sum(g g).
+      float* pw = buf.products.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
-        const float g = 0.5f * (warped[static_cast<std::size_t>(std::min(u + 1, w - 1))] -
-                                warped[static_cast<std::size_t>(std::max(u - 1, 0))]);
-        const float e = warped[static_cast<std::size_t>(u)] - static_cast<float>(l[u]);
+        const int up = std::min(u + 1, w - 1), um = std::max(u - 1, 0);
+        const float g = 0.25f * (warped[static_cast<std::size_t>(up)] - warped[static_cast<std::size_t>(um)] +
+                                 l[up] - l[um]);
+        const float e = warped[static_cast<std::size_t>(u)] - l[u];
         pw[2 * u] = g * e;
         pw[2 * u + 1] = g * g;
       }
     }
   });
-  const cv::Size box(window | 1, window | 1);
+  const cv::Size box(params.window | 1, params.window | 1);
   // Not in place: OpenCV would copy the source into a fresh temporary every frame.
-  cv::boxFilter(work, sums, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
-  // Texture: a mean squared gradient of at least 1 grey level per pixel over the box.
-  const auto min_gg = static_cast<float>(box.area());
-  constexpr float kMaxStepPx = 0.5f;  // sub-pixel correction only (file comment of the header)
+  cv::boxFilter(buf.products, buf.sums, -1, box, cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  // Texture: a mean squared gradient of at least min_texture (grey levels / px)^2 over the box.
+  const float min_gg = params.min_texture * static_cast<float>(box.area());
+  const float max_step = params.max_step_px;
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* d = disparity.ptr<float>(v);
-      const float* sum = sums.ptr<float>(v);
+      const float* sum = buf.sums.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
         const float num = sum[2 * u], den = sum[2 * u + 1];
-        const float delta = num / std::max(den, min_gg);
-        const bool take = (d[u] > 0.0f) & (den >= min_gg) & (std::fabs(delta) <= kMaxStepPx);
+        const float delta = num / std::max(den, std::max(min_gg, 1e-6f));
+        const bool take = (d[u] > 0.0f) & (den >= min_gg) & (den > 0.0f) & (std::fabs(delta) <= max_step);
         d[u] = take ? std::max(d[u] + delta, 0.0f) : d[u];
       }
     }

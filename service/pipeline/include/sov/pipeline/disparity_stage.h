@@ -70,11 +70,32 @@ struct DisparityConfig {
   bool three_way = true;  ///< SGBM_3WAY (3 directions, fast) instead of the 5-direction SGBM
   /// One full-resolution Lucas-Kanade sub-pixel step (see the file comment) over this box, pixels
   /// (0 = off).
-  int refine_window = 7;
+  int refine_window = 11;
+  /// Gaussian blur (sigma, pixels) of both images before the sub-pixel step: suppresses the pixel
+  /// noise that otherwise shrinks the step on weak texture (see the file comment).
+  float refine_blur_sigma = 1.0f;
+  /// Least mean squared gradient over the box, (grey levels / px)^2 of the blurred images, for the step.
+  float refine_min_texture = 0.02f;
+  /// Largest accepted step, pixels: a larger one means the window straddles an edge or the match is
+  /// ambiguous (the pixel keeps SGM's value).
+  float refine_max_step_px = 1.0f;
   /// Hole filling along rows (see the file comment): longest gap filled, input pixels (0 = none) ...
   int fill_max_gap_px = 8;
   /// ... and the largest disparity difference between the gap's two ends, pixels.
   float fill_max_step_px = 1.0f;
+};
+
+/// Parameters of refine_subpixel (DisparityConfig's refine_* fields).
+struct RefineParams {
+  int window = 11;            ///< box side, pixels
+  float blur_sigma = 1.0f;    ///< Gaussian blur of both images, pixels (0 = none)
+  float min_texture = 0.02f;  ///< least mean squared gradient over the box, (grey levels / px)^2
+  float max_step_px = 1.0f;   ///< largest accepted step, pixels
+};
+
+/// Work buffers of refine_subpixel, kept by the caller so that frames of one size reuse them.
+struct RefineBuffers {
+  cv::Mat left, right, left_smooth, right_smooth, products, sums;
 };
 
 class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
@@ -92,8 +113,8 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, refine_work_,
-      refine_sums_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_;
+  RefineBuffers refine_;
 };
 
 // The helpers below check their arguments' types and sizes with CV_Assert (a programming error:
@@ -106,10 +127,9 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
                               const cv::Mat& guide_full);
 
 /// \brief One Lucas-Kanade step on the disparity (CV_32F, <= 0 = none) of a grey pair (see the
-/// file comment), in place; `window` is the box side in pixels; `work` and `sums` are work buffers
-/// (kept by the caller so that frames of one size reuse them).
-void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& work, cv::Mat& sums);
+/// file comment), in place.
+void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey,
+                     const RefineParams& params, RefineBuffers& buf);
 
 /// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
 /// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
