@@ -21,14 +21,22 @@
 // 9.4 % against 17.6 %.
 //
 // Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
-// at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
-// input resolution: the right image warped by the current disparity, the 1-D shift that best aligns
-// it with the left image over a refine_window box, accepted where the window has texture and the
-// step is at most 0.5 px: a sub-pixel correction only, the whole pixels come from SGM (a larger step
-// means the window straddles an edge or the match is ambiguous; the pixel keeps its value).
-// Measured: median error on textured synthetic planes from 0.47/0.33/0.23 px without it to below
-// 0.2 px; KITTI D1-all unchanged within 0.05 points (with a 1 px limit it rose by up to 0.2).
-//
+// at full resolution on textured planes, and on weakly textured slanted surfaces SGBM_3WAY is biased
+// low: its only vertical path runs top-down, so its smoothness term lags a disparity that grows down
+// the rows (the ground ahead). Measured on 30 frames of `sov-sim --scenario street --seed 1`, full-
+// and half-resolution SGBM alike: -0.15 / -0.3 px at 20-30 / 30-45 px true disparity; a vertically
+// flipped pair turns it into +0.5 / +0.24 px. So every valid pixel gets one Lucas-Kanade step at the
+// input resolution: both images blurred alike (refine_blur_sigma, so that the pixel noise does not
+// inflate sum(g g) and shrink the step), the right image warped by the current disparity, the 1-D
+// shift that best aligns it with the left image over a refine_window box (gradient: the mean of
+// both images'), accepted where the box has texture and the step is at most refine_max_step_px: a
+// correction only, the coarse match comes from SGM (a larger step means the window straddles an
+// edge or the match is ambiguous; the pixel keeps its value).
+// Measured on that street walk, signed median error (estimate - truth) by true disparity 10-20 /
+// 20-30 / 30-45 / 45-70 / 70-130 px: -0.02/-0.13/-0.29/-0.41/+0.10 px with the former step (7 px
+// box, no blur, texture >= 1: it took ~8 % of the pixels; steps <= 0.5 px), 0.00/-0.04/-0.13/-0.23/
+// +0.03 px now. The 45-70 px residue is on objects, not the ground (which ends near 34 px). KITTI
+// D1-all 7.37/5.08/1.62/6.37 % (was 7.14/4.84/1.57/6.33 %). Cost: +1 ms CPU per 1280x720 frame.
 // Hole filling (safe for obstacle detection): only gaps along a row of at most fill_max_gap_px
 // pixels whose two ends have disparities within fill_max_step_px of each other are filled, linearly
 // between the two. A gap between a far background and a near object (an occlusion band, an edge)
