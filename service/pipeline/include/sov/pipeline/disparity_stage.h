@@ -21,14 +21,22 @@
 // 9.4 % against 17.6 %.
 //
 // Sub-pixel: SGBM's parabola fit is biased towards whole (half-resolution) pixels, up to ~0.5 px
-// at full resolution on textured planes. So every valid pixel gets one Lucas-Kanade step at the
-// input resolution: the right image warped by the current disparity, the 1-D shift that best aligns
-// it with the left image over a refine_window box, accepted where the window has texture and the
-// step is at most 0.5 px: a sub-pixel correction only, the whole pixels come from SGM (a larger step
-// means the window straddles an edge or the match is ambiguous; the pixel keeps its value).
-// Measured: median error on textured synthetic planes from 0.47/0.33/0.23 px without it to below
-// 0.2 px; KITTI D1-all unchanged within 0.05 points (with a 1 px limit it rose by up to 0.2).
-//
+// at full resolution on textured planes, and on weakly textured slanted surfaces SGBM_3WAY is biased
+// low: its only vertical path runs top-down, so its smoothness term lags a disparity that grows down
+// the rows (the ground ahead). Measured on 30 frames of `sov-sim --scenario street --seed 1`, full-
+// and half-resolution SGBM alike: -0.15 / -0.3 px at 20-30 / 30-45 px true disparity; a vertically
+// flipped pair turns it into +0.5 / +0.24 px. So every valid pixel gets one Lucas-Kanade step at the
+// input resolution: both images blurred alike (refine_blur_sigma, so that the pixel noise does not
+// inflate sum(g g) and shrink the step), the right image warped by the current disparity, the 1-D
+// shift that best aligns it with the left image over a refine_window box (gradient: the mean of
+// both images'), accepted where the box has texture and the step is at most refine_max_step_px: a
+// correction only, the coarse match comes from SGM (a larger step means the window straddles an
+// edge or the match is ambiguous; the pixel keeps its value).
+// Measured on that street walk, signed median error (estimate - truth) by true disparity 10-20 /
+// 20-30 / 30-45 / 45-70 / 70-130 px: -0.02/-0.13/-0.29/-0.41/+0.10 px with the former step (7 px
+// box, no blur, texture >= 1: it took ~8 % of the pixels; steps <= 0.5 px), 0.00/-0.04/-0.13/-0.23/
+// +0.03 px now. The 45-70 px residue is on objects, not the ground (which ends near 34 px). KITTI
+// D1-all 7.37/5.08/1.62/6.37 % (was 7.14/4.84/1.57/6.33 %). Cost: +1 ms CPU per 1280x720 frame.
 // Hole filling (safe for obstacle detection): only gaps along a row of at most fill_max_gap_px
 // pixels whose two ends have disparities within fill_max_step_px of each other are filled, linearly
 // between the two. A gap between a far background and a near object (an occlusion band, an edge)
@@ -70,11 +78,32 @@ struct DisparityConfig {
   bool three_way = true;  ///< SGBM_3WAY (3 directions, fast) instead of the 5-direction SGBM
   /// One full-resolution Lucas-Kanade sub-pixel step (see the file comment) over this box, pixels
   /// (0 = off).
-  int refine_window = 7;
+  int refine_window = 11;
+  /// Gaussian blur (sigma, pixels) of both images before the sub-pixel step: suppresses the pixel
+  /// noise that otherwise shrinks the step on weak texture (see the file comment).
+  float refine_blur_sigma = 1.0f;
+  /// Least mean squared gradient over the box, (grey levels / px)^2 of the blurred images, for the step.
+  float refine_min_texture = 0.02f;
+  /// Largest accepted step, pixels: a larger one means the window straddles an edge or the match is
+  /// ambiguous (the pixel keeps SGM's value).
+  float refine_max_step_px = 1.0f;
   /// Hole filling along rows (see the file comment): longest gap filled, input pixels (0 = none) ...
   int fill_max_gap_px = 8;
   /// ... and the largest disparity difference between the gap's two ends, pixels.
   float fill_max_step_px = 1.0f;
+};
+
+/// Parameters of refine_subpixel (DisparityConfig's refine_* fields).
+struct RefineParams {
+  int window = 11;            ///< box side, pixels
+  float blur_sigma = 1.0f;    ///< Gaussian blur of both images, pixels (0 = none)
+  float min_texture = 0.02f;  ///< least mean squared gradient over the box, (grey levels / px)^2
+  float max_step_px = 1.0f;   ///< largest accepted step, pixels
+};
+
+/// Work buffers of refine_subpixel, kept by the caller so that frames of one size reuse them.
+struct RefineBuffers {
+  cv::Mat left, right, left_smooth, right_smooth, products, sums;
 };
 
 class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
@@ -92,8 +121,8 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, refine_work_,
-      refine_sums_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_;
+  RefineBuffers refine_;
 };
 
 // The helpers below check their arguments' types and sizes with CV_Assert (a programming error:
@@ -106,10 +135,9 @@ cv::Mat upsample_disparity_x2(const cv::Mat& disparity_half, const cv::Mat& guid
                               const cv::Mat& guide_full);
 
 /// \brief One Lucas-Kanade step on the disparity (CV_32F, <= 0 = none) of a grey pair (see the
-/// file comment), in place; `window` is the box side in pixels; `work` and `sums` are work buffers
-/// (kept by the caller so that frames of one size reuse them).
-void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey, int window,
-                     cv::Mat& work, cv::Mat& sums);
+/// file comment), in place.
+void refine_subpixel(cv::Mat& disparity, const cv::Mat& left_grey, const cv::Mat& right_grey,
+                     const RefineParams& params, RefineBuffers& buf);
 
 /// \brief Fills, in place, each gap of invalid (<= 0) pixels along a row of a CV_32F map that is at
 /// most max_gap pixels long and whose two ends differ by at most max_step: linearly between the
