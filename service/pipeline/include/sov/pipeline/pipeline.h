@@ -20,14 +20,15 @@
 
 namespace sov::pipeline {
 
-/// \brief Budgets and parameters of every stage (the paper's values are the defaults). The budgets
-/// share the 66 ms of a frame at 15 fps.
+/// \brief Budgets and parameters of every stage (the paper's values are the defaults). The stages
+/// run one after another, so their budgets share the 66 ms of a frame at 15 fps (1280x720 on the
+/// device's 2 cores; `sov-bench` shows the medians and p95s against them).
 struct PipelineConfig {
-  double rectify_budget_ms = 5.0;
+  double rectify_budget_ms = 3.0;
   double disparity_budget_ms = 33.0;
-  double egomotion_budget_ms = 15.0;
-  double dynamics_budget_ms = 8.0;
-  double fusion_budget_ms = 8.0;
+  double egomotion_budget_ms = 12.0;
+  double dynamics_budget_ms = 9.0;
+  double fusion_budget_ms = 9.0;
   DisparityConfig disparity;
   egomotion::EgomotionConfig egomotion;
   fusion::FusionConfig fusion;
