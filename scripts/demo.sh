@@ -6,12 +6,15 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 out=${1:-out/demo}
 scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release -j "$(nproc)" --target sovd sov-sim sov-view
+cmake --build --preset release -j "$(nproc)" --target sovd sov-sim sov-view sov-eval-trajectory
 bin=build/release/bin
 rm -rf "$out"
 mkdir -p "$out"
 "$bin/sov-sim" --scenario street --seed 1 --frames 30 --out "$out/recording"
-"$bin/sovd" replay "$out/recording" --scene-log "$out/scene.jsonl" --disparity-dir "$out/disparity"
+"$bin/sovd" replay "$out/recording" --scene-log "$out/scene.jsonl" --disparity-dir "$out/disparity" \
+  --fused-depth-dir "$out/fused_depth" --trajectory "$out/trajectory.txt"
+"$bin/sov-eval-trajectory" --trajectory "$out/trajectory.txt" --recording "$out/recording" \
+  >"$out/trajectory_errors.txt"
 "$bin/sov-view" "$out/recording" --scene-log "$out/scene.jsonl" --disparity-dir "$out/disparity" \
   --out "$out/view" >/dev/null
 cat <<MSG
@@ -20,6 +23,9 @@ demo: done. In $out:
   recording/         the simulated street (a FORMATS.md recording, ground truth in gt/)
   scene.jsonl        the scene log, one line a frame
   disparity/         one disparity map a frame (uint16 PNG, disparity * 256)
+  fused_depth/       one fused depth map a frame (uint16 PNG, millimetres; empty until points are
+                     confident, after 5 frames)
+  trajectory.txt     the camera's trajectory (TUM), and trajectory_errors.txt its error against the truth
   view/<t>.png       one picture a frame: the left image with detections above the disparity map
   view/overview.png  six frames on one sheet
 MSG

@@ -43,7 +43,7 @@ for seed in 1 2 3; do
   rec="$W/sim_people_crossing_$seed"
   [[ -d $rec ]] || $B/sov-sim --scenario people_crossing --seed "$seed" --frames 30 --out "$rec" >/dev/null
   echo "seed $seed:"
-  $B/sov-eval-fusion --recording "$rec" --scenario people_crossing --seed "$seed" | grep -E '^(depth|dynamics|max model)'
+  $B/sov-eval-fusion --recording "$rec" --scenario people_crossing --seed "$seed" | grep -E '^\[current\] (depth|dynamics over|max model|dynamics \+ fusion)'
 done
 
 echo "== benchmark: 150-frame street walk at 1280x720"
