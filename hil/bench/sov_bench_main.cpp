@@ -30,7 +30,9 @@ double percentile(std::vector<double> v, double p) {
   return v[k];
 }
 
-double mib(std::int64_t kib) { return static_cast<double>(kib) / 1024.0; }
+double mib(std::int64_t kib) {
+  return static_cast<double>(kib) / 1024.0;
+}
 
 /// Simulates in a child process so that the simulator's memory is not counted in this one's peak.
 int simulate(const sov::sim::SimOptions& options) {
@@ -148,7 +150,8 @@ int main(int argc, char** argv) {
     std::cerr << "sov-bench: " << summary.error().message << "\n";
     return 1;
   }
-  std::printf("\n%-12s %9s %9s %9s %9s %9s\n", "stage", "median ms", "p95 ms", "max ms", "budget ms", "overruns");
+  std::printf("\n%-12s %9s %9s %9s %9s %9s\n", "stage", "median ms", "p95 ms", "max ms", "budget ms",
+              "overruns");
   for (const std::string& name : order) {
     const auto& v = stage_ms[name];
     double budget = 0;
@@ -165,9 +168,11 @@ int main(int argc, char** argv) {
   double pipeline_s = 0;
   for (double v : all_frame_ms) pipeline_s += v / 1000.0;
   const auto mem = sov::bench::read_process_memory();
-  std::printf("%-12s %9.2f %9.2f\n", "all stages", percentile(all_frame_ms, 50), percentile(all_frame_ms, 95));
-  std::printf("\nframes %zu; end to end %.2f fps (stages only), %.2f fps with PNG decoding; peak memory %.1f MiB\n\n",
-              summary->frames, pipeline_s > 0 ? static_cast<double>(summary->frames) / pipeline_s : 0.0,
-              summary->fps, mib(mem.peak_kib));
+  std::printf("%-12s %9.2f %9.2f\n", "all stages", percentile(all_frame_ms, 50),
+              percentile(all_frame_ms, 95));
+  std::printf(
+      "\nframes %zu; end to end %.2f fps (stages only), %.2f fps with PNG decoding; peak memory %.1f MiB\n\n",
+      summary->frames, pipeline_s > 0 ? static_cast<double>(summary->frames) / pipeline_s : 0.0, summary->fps,
+      mib(mem.peak_kib));
   return 0;
 }

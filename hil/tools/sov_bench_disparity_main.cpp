@@ -46,15 +46,16 @@ struct Variant {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser p("sov-bench-disparity", "REC [--frames N] [--repeat K] [--compare-full] [--compare-refine]",
-                "Times the disparity stage (default configuration) on the rectified frames of REC at\n"
-                "the recording's resolution and prints the median and p95 ms per frame, the number of\n"
-                "OpenCV threads and the median process CPU time (all threads: on a shared, loaded\n"
-                "machine the wall time grows, the CPU time hardly). --compare-full also times the\n"
-                "full-resolution matcher, --compare-refine the stage with the former sub-pixel step (7 px box,\n"
-                "no blur, texture >= 1, steps <= 0.5 px) and without one, interleaved frame by frame so\n"
-                "all see the same load.\n"
-                "Exit 2 on a bad input.");
+  cli::Parser p(
+      "sov-bench-disparity", "REC [--frames N] [--repeat K] [--compare-full] [--compare-refine]",
+      "Times the disparity stage (default configuration) on the rectified frames of REC at\n"
+      "the recording's resolution and prints the median and p95 ms per frame, the number of\n"
+      "OpenCV threads and the median process CPU time (all threads: on a shared, loaded\n"
+      "machine the wall time grows, the CPU time hardly). --compare-full also times the\n"
+      "full-resolution matcher, --compare-refine the stage with the former sub-pixel step (7 px box,\n"
+      "no blur, texture >= 1, steps <= 0.5 px) and without one, interleaved frame by frame so\n"
+      "all see the same load.\n"
+      "Exit 2 on a bad input.");
   p.set_positionals("REC", 1, 1);
   p.add_option("--frames", "N", "use the first N frames (default: all)");
   p.add_option("--repeat", "K", "run each frame K times (default 1)");

@@ -37,28 +37,43 @@ const char* source_name(pipeline::MotionSource s) {
 Status apply_overrides(const std::string& text, egomotion::EgomotionConfig& c) {
   using C = egomotion::EgomotionConfig;
   const std::vector<std::pair<const char*, int C::*>> ints = {
-      {"bucket_px", &C::bucket_px}, {"features_per_bucket", &C::features_per_bucket},
-      {"min_feature_distance_px", &C::min_feature_distance_px}, {"max_disparity_px", &C::max_disparity_px},
-      {"stereo_patch_radius", &C::stereo_patch_radius}, {"klt_window_px", &C::klt_window_px},
-      {"klt_levels", &C::klt_levels}, {"ransac_iterations", &C::ransac_iterations},
-      {"gn_iterations", &C::gn_iterations}, {"min_inliers", &C::min_inliers}, {"good_inliers", &C::good_inliers},
+      {"bucket_px", &C::bucket_px},
+      {"features_per_bucket", &C::features_per_bucket},
+      {"min_feature_distance_px", &C::min_feature_distance_px},
+      {"max_disparity_px", &C::max_disparity_px},
+      {"stereo_patch_radius", &C::stereo_patch_radius},
+      {"klt_window_px", &C::klt_window_px},
+      {"klt_levels", &C::klt_levels},
+      {"ransac_iterations", &C::ransac_iterations},
+      {"gn_iterations", &C::gn_iterations},
+      {"min_inliers", &C::min_inliers},
+      {"good_inliers", &C::good_inliers},
       {"max_reference_age", &C::max_reference_age}};
   const std::vector<std::pair<const char*, double C::*>> doubles = {
-      {"corner_quality", &C::corner_quality}, {"min_corner_gradient", &C::min_corner_gradient},
-      {"min_disparity_px", &C::min_disparity_px}, {"stereo_uniqueness", &C::stereo_uniqueness},
-      {"fb_check_px", &C::fb_check_px}, {"inlier_threshold_px", &C::inlier_threshold_px},
-      {"huber_px", &C::huber_px}, {"center_weight_offset", &C::center_weight_offset},
-      {"gyro_prior_rad_per_px", &C::gyro_prior_rad_per_px}, {"min_inlier_ratio", &C::min_inlier_ratio},
-      {"max_rms_px", &C::max_rms_px}, {"max_gyro_disagreement_rad", &C::max_gyro_disagreement_rad},
-      {"gyro_bias_rate", &C::gyro_bias_rate}, {"fallback_confidence", &C::fallback_confidence}};
+      {"corner_quality", &C::corner_quality},
+      {"min_corner_gradient", &C::min_corner_gradient},
+      {"min_disparity_px", &C::min_disparity_px},
+      {"stereo_uniqueness", &C::stereo_uniqueness},
+      {"fb_check_px", &C::fb_check_px},
+      {"inlier_threshold_px", &C::inlier_threshold_px},
+      {"huber_px", &C::huber_px},
+      {"center_weight_offset", &C::center_weight_offset},
+      {"gyro_prior_rad_per_px", &C::gyro_prior_rad_per_px},
+      {"min_inlier_ratio", &C::min_inlier_ratio},
+      {"max_rms_px", &C::max_rms_px},
+      {"max_gyro_disagreement_rad", &C::max_gyro_disagreement_rad},
+      {"gyro_bias_rate", &C::gyro_bias_rate},
+      {"fallback_confidence", &C::fallback_confidence}};
   std::stringstream items(text);
   for (std::string item; std::getline(items, item, ',');) {
     const auto eq = item.find('=');
     const std::string name = item.substr(0, eq);
-    if (eq == std::string::npos) return make_error(ErrorCode::kInvalidInput, "--set: '" + item + "' is not name=value");
+    if (eq == std::string::npos)
+      return make_error(ErrorCode::kInvalidInput, "--set: '" + item + "' is not name=value");
     std::istringstream vs(item.substr(eq + 1));
     double v = 0;
-    if (!(vs >> v) || !vs.eof()) return make_error(ErrorCode::kInvalidInput, "--set: bad value in '" + item + "'");
+    if (!(vs >> v) || !vs.eof())
+      return make_error(ErrorCode::kInvalidInput, "--set: bad value in '" + item + "'");
     bool found = false;
     for (const auto& [n, m] : ints)
       if (name == n) c.*m = static_cast<int>(v), found = true;
@@ -73,8 +88,9 @@ Status apply_overrides(const std::string& text, egomotion::EgomotionConfig& c) {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(p / 100.0 * static_cast<double>(v.size() - 1), 0.0,
-                                                     static_cast<double>(v.size() - 1)) + 0.5);
+  const auto i = static_cast<std::size_t>(
+      std::clamp(p / 100.0 * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)) +
+      0.5);
   return v[std::min(i, v.size() - 1)];
 }
 
@@ -89,16 +105,19 @@ double process_cpu_ms() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser p("sov-bench-egomotion", "REC [--trajectory OUT] [--frames N] [--no-imu] [--threads N] [--set NAME=V,...]",
-                "Runs the egomotion stage (default config unless --set) over recording REC, frame by frame with the\n"
-                "IMU samples since the previous frame, and prints the median and 95th percentile time a\n"
-                "frame (the stage alone), the count of each motion source and, with ground truth, the\n"
-                "trajectory errors. --trajectory writes the trajectory (TUM, FORMATS.md).");
+  cli::Parser p(
+      "sov-bench-egomotion",
+      "REC [--trajectory OUT] [--frames N] [--no-imu] [--threads N] [--set NAME=V,...]",
+      "Runs the egomotion stage (default config unless --set) over recording REC, frame by frame with the\n"
+      "IMU samples since the previous frame, and prints the median and 95th percentile time a\n"
+      "frame (the stage alone), the count of each motion source and, with ground truth, the\n"
+      "trajectory errors. --trajectory writes the trajectory (TUM, FORMATS.md).");
   p.set_positionals("REC", 1, 1);
   p.add_option("--trajectory", "OUT", "write the trajectory T_world_cam0 (TUM) to OUT");
   p.add_option("--frames", "N", "the first N frames only");
   p.add_switch("--no-imu", "ignore the IMU (vision only)");
-  p.add_option("--set", "NAME=V[,...]", "override EgomotionConfig fields (egomotion_stage.h), e.g. klt_window_px=15");
+  p.add_option("--set", "NAME=V[,...]",
+               "override EgomotionConfig fields (egomotion_stage.h), e.g. klt_window_px=15");
   p.add_option("--threads", "N", "OpenCV worker threads (cv::setNumThreads; default: OpenCV's choice)");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   auto frames_opt = p.int_value("--frames", 1, 10'000'000);
@@ -158,7 +177,8 @@ int main(int argc, char** argv) {
     const double cpu0 = process_cpu_ms();
     auto est = stage.process(in);
     const double cpu_ms = process_cpu_ms() - cpu0;
-    const double t_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double t_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (!est) {
       std::cerr << "sov-bench-egomotion: frame " << i << ": " << est.error().message << "\n";
       return 1;
@@ -171,11 +191,11 @@ int main(int argc, char** argv) {
     confidence_sum += est->confidence;
     trajectory.add(est->t, est->T_curr_prev);
   }
-  std::cout << "OpenCV threads " << cv::getNumThreads() << ", frames " << n << " (" << calib.image_width << "x" << calib.image_height << ")"
-            << (T_imu_cam0 ? ", with IMU" : ", vision only") << "\n";
+  std::cout << "OpenCV threads " << cv::getNumThreads() << ", frames " << n << " (" << calib.image_width
+            << "x" << calib.image_height << ")" << (T_imu_cam0 ? ", with IMU" : ", vision only") << "\n";
   std::cout << "ms/frame median " << percentile(ms, 50) << " p95 " << percentile(ms, 95) << " max "
-            << percentile(ms, 100) << " (wall clock); CPU ms/frame, all threads: median " << percentile(cpu, 50)
-            << " p95 " << percentile(cpu, 95) << "\n";
+            << percentile(ms, 100) << " (wall clock); CPU ms/frame, all threads: median "
+            << percentile(cpu, 50) << " p95 " << percentile(cpu, 95) << "\n";
   std::cout << "sources";
   for (const auto& [s, c] : sources) std::cout << " " << source_name(s) << "=" << c;
   std::cout << "\nmean confidence " << (n ? confidence_sum / static_cast<double>(n) : 0.0) << "\n";
@@ -192,10 +212,10 @@ int main(int argc, char** argv) {
   if (!rec->gt_poses().empty()) {
     auto m = eval::compare_trajectories(trajectory.poses(), eval::to_timed_poses(rec->gt_poses()));
     if (m) {
-      std::cout << "path " << m->path_length_m << " m, end error " << m->end_error_m << " m (" << m->end_drift_percent
-                << " %), max " << m->max_position_error_m << " m, rms " << m->rms_position_error_m
-                << " m, rotation end " << m->end_rotation_error_deg << " deg max " << m->max_rotation_error_deg
-                << " deg\n";
+      std::cout << "path " << m->path_length_m << " m, end error " << m->end_error_m << " m ("
+                << m->end_drift_percent << " %), max " << m->max_position_error_m << " m, rms "
+                << m->rms_position_error_m << " m, rotation end " << m->end_rotation_error_deg << " deg max "
+                << m->max_rotation_error_deg << " deg\n";
     }
   }
   return 0;

@@ -17,8 +17,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sov/common/cli.h"
-#include "sov/eval/fusion_metrics.h"
 #include "sov/egomotion/egomotion_stage.h"
+#include "sov/eval/fusion_metrics.h"
 #include "sov/fusion/fusion_stages.h"
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/pipeline/rectify_stage.h"
@@ -32,7 +32,8 @@ namespace {
 
 Eigen::Isometry3d to_isometry(const recording::PoseSample& s) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(s.q_wxyz[0], s.q_wxyz[1], s.q_wxyz[2], s.q_wxyz[3]).normalized().toRotationMatrix();
+  T.linear() =
+      Eigen::Quaterniond(s.q_wxyz[0], s.q_wxyz[1], s.q_wxyz[2], s.q_wxyz[3]).normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(s.p[0], s.p[1], s.p[2]);
   return T;
 }
@@ -59,7 +60,8 @@ struct Breakdown {
          outlier[3] = {0, 0, 0}, outlier_n[3] = {0, 0, 0}, signed_single[3] = {0, 0, 0};
   double voi_px[2] = {0, 0}, voi_covered[2] = {0, 0};  ///< static / dynamic gt pixels in the VOI
   double bin_n[5] = {}, bin_single[5] = {}, bin_fused[5] = {}, bin_abs_single[5] = {}, bin_abs_fused[5] = {};
-  void add(const cv::Mat& gt, const cv::Mat& fused_z, const cv::Mat& single_z, const cv::Mat& voi, const cv::Mat& dyn) {
+  void add(const cv::Mat& gt, const cv::Mat& fused_z, const cv::Mat& single_z, const cv::Mat& voi,
+           const cv::Mat& dyn) {
     cv::Mat lo, hi;
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
     cv::erode(gt, lo, k);
@@ -72,8 +74,9 @@ struct Breakdown {
         voi_px[moving] += 1;
         voi_covered[moving] += f > 0 ? 1 : 0;
         if (!(f > 0)) continue;
-        const int c = (!dyn.empty() && dyn.at<std::uint8_t>(v, u) != 0) ? 2
-                      : (hi.at<float>(v, u) - lo.at<float>(v, u) > 0.05f * g) ? 1 : 0;
+        const int c = (!dyn.empty() && dyn.at<std::uint8_t>(v, u) != 0)       ? 2
+                      : (hi.at<float>(v, u) - lo.at<float>(v, u) > 0.05f * g) ? 1
+                                                                              : 0;
         const double e = std::abs(f - g) / g;
         n[c] += 1;
         fused[c] += e;
@@ -98,25 +101,29 @@ struct Breakdown {
   void print(const std::string& name) const {
     for (int b = 0; b < 5; ++b) {
       if (bin_n[b] == 0) continue;
-      std::printf("[%s] smooth static at %d-%d m: %5.1f %% of them; single-frame %.2f %% (signed %+.2f %%), fused %.2f %% "
-                  "(signed %+.2f %%)\n",
-                  name.c_str(), b, b + 1, 100 * bin_n[b] / n[0], 100 * bin_abs_single[b] / bin_n[b],
-                  100 * bin_single[b] / bin_n[b], 100 * bin_abs_fused[b] / bin_n[b], 100 * bin_fused[b] / bin_n[b]);
+      std::printf(
+          "[%s] smooth static at %d-%d m: %5.1f %% of them; single-frame %.2f %% (signed %+.2f %%), fused "
+          "%.2f %% "
+          "(signed %+.2f %%)\n",
+          name.c_str(), b, b + 1, 100 * bin_n[b] / n[0], 100 * bin_abs_single[b] / bin_n[b],
+          100 * bin_single[b] / bin_n[b], 100 * bin_abs_fused[b] / bin_n[b], 100 * bin_fused[b] / bin_n[b]);
     }
-    std::printf("[%s] coverage of the VOI's static pixels %.1f %%, of its dynamic-object pixels %.1f %% (%.1f %% of "
-                "the VOI's pixels are dynamic)\n",
-                name.c_str(), voi_px[0] > 0 ? 100 * voi_covered[0] / voi_px[0] : 0.0,
-                voi_px[1] > 0 ? 100 * voi_covered[1] / voi_px[1] : 0.0,
-                100 * voi_px[1] / std::max(1.0, voi_px[0] + voi_px[1]));
+    std::printf(
+        "[%s] coverage of the VOI's static pixels %.1f %%, of its dynamic-object pixels %.1f %% (%.1f %% of "
+        "the VOI's pixels are dynamic)\n",
+        name.c_str(), voi_px[0] > 0 ? 100 * voi_covered[0] / voi_px[0] : 0.0,
+        voi_px[1] > 0 ? 100 * voi_covered[1] / voi_px[1] : 0.0,
+        100 * voi_px[1] / std::max(1.0, voi_px[0] + voi_px[1]));
     const char* names[3] = {"smooth static", "depth edge", "dynamic"};
     double total = n[0] + n[1] + n[2];
     for (int c = 0; c < 3; ++c) {
       if (n[c] == 0) continue;
-      std::printf("[%s] %-13s %5.1f %% of covered px: fused %.2f %% (signed %+.2f %%, outliers >10%% %.2f %% of px "
-                  "giving %.2f %% points), single-frame on them %.2f %% (signed %+.2f %%)\n",
-                  name.c_str(), names[c], 100 * n[c] / total, 100 * fused[c] / n[c], 100 * signed_fused[c] / n[c],
-                  100 * outlier_n[c] / n[c], 100 * outlier[c] / n[c], 100 * single[c] / n[c],
-                  100 * signed_single[c] / n[c]);
+      std::printf(
+          "[%s] %-13s %5.1f %% of covered px: fused %.2f %% (signed %+.2f %%, outliers >10%% %.2f %% of px "
+          "giving %.2f %% points), single-frame on them %.2f %% (signed %+.2f %%)\n",
+          name.c_str(), names[c], 100 * n[c] / total, 100 * fused[c] / n[c], 100 * signed_fused[c] / n[c],
+          100 * outlier_n[c] / n[c], 100 * outlier[c] / n[c], 100 * single[c] / n[c],
+          100 * signed_single[c] / n[c]);
     }
   }
 };
@@ -153,7 +160,8 @@ int fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   cli::Parser p(
-      "sov-eval-fusion", "--recording REC [--frames N] [--motion vo|gt] [--baseline] [--scenario NAME --seed N]",
+      "sov-eval-fusion",
+      "--recording REC [--frames N] [--motion vo|gt] [--baseline] [--scenario NAME --seed N]",
       "Runs RectifyStage and DisparityStage (default DisparityConfig), the egomotion stage with REC's\n"
       "IMU samples (--motion vo, the default, as the pipeline does; a failed estimate is an untrusted\n"
       "identity) or the ground-truth motion of REC/gt/poses.csv (--motion gt), then the dynamics and\n"
@@ -172,13 +180,15 @@ int main(int argc, char** argv) {
   p.add_switch("--baseline", "also run the previous configuration side by side");
   p.add_option("--refine-window", "N", "DisparityConfig::refine_window (default: the config's; 0 = off)");
   p.add_switch("--full-res-disparity", "DisparityConfig::half_resolution = false (slow; for comparison)");
-  p.add_switch("--breakdown", "print where the fused error is: smooth, depth-edge and dynamic pixels, outliers");
+  p.add_switch("--breakdown",
+               "print where the fused error is: smooth, depth-edge and dynamic pixels, outliers");
   p.add_option("--scenario", "NAME", "sov-sim scenario of REC, for the dynamic-object truth");
   p.add_option("--seed", "N", "sov-sim seed of REC");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   if (!p.value("--recording")) return fail("--recording is required");
   const std::string motion_source = p.value("--motion").value_or("vo");
-  if (motion_source != "vo" && motion_source != "gt") return fail("--motion must be 'vo' or 'gt', not '" + motion_source + "'");
+  if (motion_source != "vo" && motion_source != "gt")
+    return fail("--motion must be 'vo' or 'gt', not '" + motion_source + "'");
   const bool use_gt_motion = motion_source == "gt";
   auto frames_opt = p.int_value("--frames", 1, 1000000);
   if (!frames_opt) return fail(frames_opt.error().message);
@@ -274,12 +284,13 @@ int main(int argc, char** argv) {
     gt_mm->convertTo(gt, CV_32F, 1e-3);
     const pipeline::RectifiedGeometry& g = rect->geometry;
     const cv::Mat voi = eval::box_mask(gt, g.f_px, g.cx, g.cy, box);
-    const auto single = eval::depth_deviation(gt, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi);
+    const auto single =
+        eval::depth_deviation(gt, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi);
     cv::Mat truth;
     if (setup && i > 0) {
       sim::RenderOptions ro;
-      const sim::View view = sim::render_view(setup->scene, setup->scene.at(sim::sim_time_s(sf.t)), setup->camera,
-                                              T_world_curr, ro);
+      const sim::View view = sim::render_view(setup->scene, setup->scene.at(sim::sim_time_s(sf.t)),
+                                              setup->camera, T_world_curr, ro);
       // The re-rendered depth must be the recording's: else --scenario/--seed are not REC's.
       cv::Mat diff;
       cv::absdiff(view.depth, gt, diff);
@@ -290,7 +301,8 @@ int main(int argc, char** argv) {
       for (int v = 0; v < gt.rows; ++v) {
         for (int u = 0; u < gt.cols; ++u) {
           const int id = view.ids.at<int>(v, u);
-          if (id > 0 && setup->scene.objects[static_cast<std::size_t>(id - 1)].dynamic()) truth.at<std::uint8_t>(v, u) = 255;
+          if (id > 0 && setup->scene.objects[static_cast<std::size_t>(id - 1)].dynamic())
+            truth.at<std::uint8_t>(v, u) = 255;
         }
       }
     }
@@ -311,11 +323,12 @@ int main(int argc, char** argv) {
       const auto fd = eval::depth_deviation(gt, fused->depth_m, voi);
       if (i >= first_scored) var.fused.add(fd);
       if (i >= first_scored && p.has("--breakdown")) {
-        var.breakdown.add(gt, fused->depth_m, eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi, truth);
+        var.breakdown.add(gt, fused->depth_m,
+                          eval::depth_from_disparity(disp->disparity, g.f_px, g.baseline_m), voi, truth);
       }
-      std::printf("  | %s fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  superpixels %d/%d", var.name.c_str(),
-                  100 * fd.mean(), 100 * fd.coverage(), fused->model_points, fused->confident_points,
-                  fused->dynamic_points, dyn->dynamic_superpixels, dyn->superpixels);
+      std::printf("  | %s fused %.2f %% cov %.1f %%  model %zu conf %zu dyn %zu  superpixels %d/%d",
+                  var.name.c_str(), 100 * fd.mean(), 100 * fd.coverage(), fused->model_points,
+                  fused->confident_points, fused->dynamic_points, dyn->dynamic_superpixels, dyn->superpixels);
       if (!truth.empty()) {
         const eval::DynamicScore ds = eval::dynamic_score(truth, dyn->dynamic, voi);
         var.dynamics.add(ds);
@@ -328,31 +341,37 @@ int main(int argc, char** argv) {
   if (n <= first_scored) return fail("need more than " + std::to_string(first_scored) + " frames");
   std::printf("motion: %s", use_gt_motion ? "ground truth\n" : "egomotion stage");
   if (!use_gt_motion) {
-    std::printf(", %zu failed estimates, median %.2f ms\n", motion_failures, egomotion.stats().percentile_ms(50));
+    std::printf(", %zu failed estimates, median %.2f ms\n", motion_failures,
+                egomotion.stats().percentile_ms(50));
   }
   for (const Variant& var : variants) {
-    std::printf("[%s] depth over frames %zu..%zu, gt pixels in the VOI: single-frame %.2f %% (coverage %.1f %%), "
-                "fused %.2f %% (coverage %.1f %%), ratio %.3f\n",
-                var.name.c_str(), first_scored, n - 1, 100 * single_total.mean(), 100 * single_total.coverage(),
-                100 * var.fused.mean(), 100 * var.fused.coverage(),
-                single_total.mean() > 0 ? var.fused.mean() / single_total.mean() : 0.0);
+    std::printf(
+        "[%s] depth over frames %zu..%zu, gt pixels in the VOI: single-frame %.2f %% (coverage %.1f %%), "
+        "fused %.2f %% (coverage %.1f %%), ratio %.3f\n",
+        var.name.c_str(), first_scored, n - 1, 100 * single_total.mean(), 100 * single_total.coverage(),
+        100 * var.fused.mean(), 100 * var.fused.coverage(),
+        single_total.mean() > 0 ? var.fused.mean() / single_total.mean() : 0.0);
     if (setup) {
-      std::printf("[%s] dynamics over frames 1..%zu, gt pixels in the VOI: recall %.1f %% of %lld dynamic px, "
-                  "false positives %.2f %% of %lld static px\n",
-                  var.name.c_str(), n - 1, 100 * var.dynamics.recall(), var.dynamics.dynamic_pixels,
-                  100 * var.dynamics.false_positive_rate(), var.dynamics.static_pixels);
+      std::printf(
+          "[%s] dynamics over frames 1..%zu, gt pixels in the VOI: recall %.1f %% of %lld dynamic px, "
+          "false positives %.2f %% of %lld static px\n",
+          var.name.c_str(), n - 1, 100 * var.dynamics.recall(), var.dynamics.dynamic_pixels,
+          100 * var.dynamics.false_positive_rate(), var.dynamics.static_pixels);
     }
     std::printf("[%s] max model points %zu\n", var.name.c_str(), var.max_model);
     if (p.has("--breakdown")) var.breakdown.print(var.name);
     const pipeline::StageBase* timed[2] = {var.stages.dynamics.get(), var.stages.fusion.get()};
     std::vector<double> sum_ms;
-    for (std::size_t k = 0; k < var.cpu_ms[0].size(); ++k) sum_ms.push_back(var.cpu_ms[0][k] + var.cpu_ms[1][k]);
+    for (std::size_t k = 0; k < var.cpu_ms[0].size(); ++k)
+      sum_ms.push_back(var.cpu_ms[0][k] + var.cpu_ms[1][k]);
     for (int k = 0; k < 2; ++k) {
       const pipeline::StageBase* st = timed[k];
-      std::printf("[%s] %s: wall median %.2f ms, p95 %.2f ms; thread CPU median %.2f ms, p95 %.2f ms; over %llu frames\n",
-                  var.name.c_str(), st->name().c_str(), st->stats().percentile_ms(50), st->stats().percentile_ms(95),
-                  percentile(var.cpu_ms[k], 50), percentile(var.cpu_ms[k], 95),
-                  static_cast<unsigned long long>(st->stats().runs()));
+      std::printf(
+          "[%s] %s: wall median %.2f ms, p95 %.2f ms; thread CPU median %.2f ms, p95 %.2f ms; over %llu "
+          "frames\n",
+          var.name.c_str(), st->name().c_str(), st->stats().percentile_ms(50), st->stats().percentile_ms(95),
+          percentile(var.cpu_ms[k], 50), percentile(var.cpu_ms[k], 95),
+          static_cast<unsigned long long>(st->stats().runs()));
     }
     std::printf("[%s] dynamics + fusion: thread CPU median %.2f ms, p95 %.2f ms\n", var.name.c_str(),
                 percentile(sum_ms, 50), percentile(sum_ms, 95));

@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <map>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>

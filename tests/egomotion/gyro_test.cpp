@@ -10,7 +10,8 @@ namespace {
 std::vector<recording::ImuSample> constant_rate(TimestampNs from, TimestampNs to, TimestampNs step,
                                                 const Eigen::Vector3d& w) {
   std::vector<recording::ImuSample> out;
-  for (TimestampNs t = from; t <= to; t += step) out.push_back({t, cv::Vec3d(w.x(), w.y(), w.z()), cv::Vec3d(0, 0, 9.81)});
+  for (TimestampNs t = from; t <= to; t += step)
+    out.push_back({t, cv::Vec3d(w.x(), w.y(), w.z()), cv::Vec3d(0, 0, 9.81)});
   return out;
 }
 

@@ -17,7 +17,8 @@ std::vector<TimedPose> straight(int n, double scale = 1.0, double yaw_rad_per_fr
     TimedPose p;
     p.t = 1'000'000'000LL + i * 100'000'000LL;
     p.T_world_cam0.translation() = Eigen::Vector3d(0, 0, i * scale);
-    p.T_world_cam0.linear() = Eigen::AngleAxisd(i * yaw_rad_per_frame, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    p.T_world_cam0.linear() =
+        Eigen::AngleAxisd(i * yaw_rad_per_frame, Eigen::Vector3d::UnitY()).toRotationMatrix();
     out.push_back(p);
   }
   return out;
@@ -123,17 +124,18 @@ TEST(SovEvalTrajectory, PrintsTheMetricsAndRejectsBadInput) {
   test::write_text(rec / "gt" / "poses.csv",
                    "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z\n"
                    "1000000000,0,0,0,1,0,0,0\n1066666667,0,0,0.1,1,0,0,0\n1133333334,0,0,0.2,1,0,0,0\n");
-  test::write_text(dir / "t.tum", "1.000000000 0 0 0 0 0 0 1\n1.066666667 0 0 0.1 0 0 0 1\n1.133333334 0 0 0.21 0 0 0 1\n");
+  test::write_text(dir / "t.tum",
+                   "1.000000000 0 0 0 0 0 0 1\n1.066666667 0 0 0.1 0 0 0 1\n1.133333334 0 0 0.21 0 0 0 1\n");
   const std::string bin = (test::bin_dir() / "sov-eval-trajectory").string();
-  auto ok = test::run_command(bin + " --trajectory " + (dir / "t.tum").string() + " --recording " + rec.string(),
-                              dir.path());
+  auto ok = test::run_command(
+      bin + " --trajectory " + (dir / "t.tum").string() + " --recording " + rec.string(), dir.path());
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("matched_frames 3"), std::string::npos) << ok.out;
   EXPECT_NE(ok.out.find("end_drift_percent 5"), std::string::npos) << ok.out;  // 0.01 m of 0.2 m
 
   test::write_text(dir / "bad.tum", "1.0 0 0\n");
-  auto bad = test::run_command(bin + " --trajectory " + (dir / "bad.tum").string() + " --recording " + rec.string(),
-                               dir.path());
+  auto bad = test::run_command(
+      bin + " --trajectory " + (dir / "bad.tum").string() + " --recording " + rec.string(), dir.path());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("bad.tum:1"), std::string::npos) << bad.err;
   auto missing = test::run_command(bin + " --trajectory " + (dir / "t.tum").string(), dir.path());

@@ -38,8 +38,8 @@ TEST(FusionLongRun, ModelSizeStaysBoundedOverAWalk) {
     const double ts = sim::sim_time_s(t);
     const Eigen::Isometry3d T_world_cam = setup->trajectory.at(ts).T_world_cam();
     sim::View left, right;
-    sim::render_stereo(setup->scene, setup->scene.at(ts), cam, T_world_cam, 0, 100 + static_cast<std::uint64_t>(k),
-                       &left, &right);
+    sim::render_stereo(setup->scene, setup->scene.at(ts), cam, T_world_cam, 0,
+                       100 + static_cast<std::uint64_t>(k), &left, &right);
     pipeline::RectifiedFrame rect;
     rect.t = t;
     rect.index = k;

@@ -36,7 +36,8 @@ struct Frame {
 };
 
 Frame make_frame(std::int64_t index, const cv::Mat& grey, const cv::Mat& disparity,
-                 const Eigen::Isometry3d& T_curr_prev = Eigen::Isometry3d::Identity(), double confidence = 1) {
+                 const Eigen::Isometry3d& T_curr_prev = Eigen::Isometry3d::Identity(),
+                 double confidence = 1) {
   Frame f;
   f.rect.t = 1000 + index;
   f.rect.index = index;
@@ -57,7 +58,9 @@ Frame make_frame(std::int64_t index, const cv::Mat& grey, const cv::Mat& dispari
   return f;
 }
 
-cv::Mat plane_disparity(double z_m) { return cv::Mat(kH, kW, CV_32FC1, cv::Scalar(kF * kB / z_m)); }
+cv::Mat plane_disparity(double z_m) {
+  return cv::Mat(kH, kW, CV_32FC1, cv::Scalar(kF * kB / z_m));
+}
 
 /// Runs both stages on one frame, as the pipeline does.
 Result<FusedFrame> run(FusionStages& s, const Frame& f, DynamicMap* dyn_out = nullptr) {
@@ -99,7 +102,8 @@ TEST(Fusion, RepeatedNoisyMeasurementsOfAStaticPlaneReduceTheDeviation) {
     if (k < 6) continue;
     cv::Mat single(kH, kW, CV_32FC1);
     for (int v = 0; v < kH; ++v) {
-      for (int u = 0; u < kW; ++u) single.at<float>(v, u) = static_cast<float>(kF * kB / disparity.at<float>(v, u));
+      for (int u = 0; u < kW; ++u)
+        single.at<float>(v, u) = static_cast<float>(kF * kB / disparity.at<float>(v, u));
     }
     double cov = 0;
     single_sum += mean_relative_deviation(single, z_true, nullptr);
@@ -270,7 +274,8 @@ TEST(Dynamics, AnObjectThatStopsBecomesStatic) {
   // Its points have gained confidence: the stopped square is in the fused depth.
   int square_depth = 0;
   for (int v = 40; v < 80; ++v) {
-    for (int u = 20 + 6 * 7; u < 60 + 6 * 7; ++u) square_depth += std::abs(out->depth_m.at<float>(v, u) - 2.0f) < 1e-3f;
+    for (int u = 20 + 6 * 7; u < 60 + 6 * 7; ++u)
+      square_depth += std::abs(out->depth_m.at<float>(v, u) - 2.0f) < 1e-3f;
   }
   EXPECT_GT(square_depth, 40 * 40 * 9 / 10);
 }

@@ -329,9 +329,10 @@ TEST(DisparityStage, NoSystematicBiasOnAWeaklyTexturedGroundPlane) {
     const double bias = signed_median_error(out->disparity, s.truth, interior);
     const double old_bias = signed_median_error(old_out->disparity, s.truth, interior);
     const Errors e = errors_in(out->disparity, s.truth, interior);
-    std::printf("ground texture %.0f px / %.0f grey: signed median error %+.3f px (former step %+.3f px), "
-                "|error| median %.3f p95 %.3f, %.1f %% valid\n",
-                ts, tg, bias, old_bias, e.median, e.p95, 100 * e.valid);
+    std::printf(
+        "ground texture %.0f px / %.0f grey: signed median error %+.3f px (former step %+.3f px), "
+        "|error| median %.3f p95 %.3f, %.1f %% valid\n",
+        ts, tg, bias, old_bias, e.median, e.p95, 100 * e.valid);
     // The scene provokes the bias: measured -0.13 / -0.16 px with the former step ...
     EXPECT_LT(old_bias, -0.08) << "texture " << ts << " px / " << tg << " grey";
     // ... and -0.023 / -0.017 px with the current one; the bound is below half the former bias.

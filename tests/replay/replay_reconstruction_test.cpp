@@ -17,15 +17,15 @@ TEST(SovdReplayReconstruction, ASimulatedWalkGivesItsTrajectoryAndAConfidentFuse
   test::TempDir tmp;
   const fs::path rec = tmp / "rec";
   const int frames = 12;
-  const auto sim = test::run_command((test::bin_dir() / "sov-sim").string() +
-                                         " --scenario street --seed 2 --frames " + std::to_string(frames) +
-                                         " --width 640 --height 360 --out " + rec.string(),
-                                     tmp.path());
+  const auto sim =
+      test::run_command((test::bin_dir() / "sov-sim").string() + " --scenario street --seed 2 --frames " +
+                            std::to_string(frames) + " --width 640 --height 360 --out " + rec.string(),
+                        tmp.path());
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  const auto r = test::run_command((test::bin_dir() / "sovd").string() + " replay " + rec.string() +
-                                       " --trajectory " + (tmp / "traj.txt").string() + " --fused-depth-dir " +
-                                       (tmp / "fused").string(),
-                                   tmp.path());
+  const auto r =
+      test::run_command((test::bin_dir() / "sovd").string() + " replay " + rec.string() + " --trajectory " +
+                            (tmp / "traj.txt").string() + " --fused-depth-dir " + (tmp / "fused").string(),
+                        tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   auto reader = recording::RecordingReader::open(rec);
@@ -42,7 +42,8 @@ TEST(SovdReplayReconstruction, ASimulatedWalkGivesItsTrajectoryAndAConfidentFuse
 
   for (int i = 0; i < frames; ++i) {
     const TimestampNs t = reader->frames()[static_cast<std::size_t>(i)].t;
-    const cv::Mat fused = cv::imread((tmp / "fused" / (std::to_string(t) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat fused =
+        cv::imread((tmp / "fused" / (std::to_string(t) + ".png")).string(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(fused.type(), CV_16UC1) << "frame " << i;
     ASSERT_EQ(fused.size(), cv::Size(640, 360));
     auto gt = reader->load_gt_depth(static_cast<std::size_t>(i));

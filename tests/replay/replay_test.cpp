@@ -185,11 +185,11 @@ TEST(SovdReplay, AFrameThatFailsToDecodeMidwayRemovesWhatWasWritten) {
   std::string bytes = test::read_text(third);
   for (std::size_t i = 40; i + 12 < bytes.size(); ++i) bytes[i] = 'Z';  // structure intact, data garbage
   test::write_text(third, bytes);
-  const auto r = test::run_command(sovd() + " replay " + rec.string() + " --scene-log " +
-                                       (tmp / "scene.jsonl").string() + " --disparity-dir " +
-                                       (tmp / "disp").string() + " --fused-depth-dir " +
-                                       (tmp / "fused").string() + " --trajectory " + (tmp / "traj.txt").string(),
-                                   tmp.path());
+  const auto r = test::run_command(
+      sovd() + " replay " + rec.string() + " --scene-log " + (tmp / "scene.jsonl").string() +
+          " --disparity-dir " + (tmp / "disp").string() + " --fused-depth-dir " + (tmp / "fused").string() +
+          " --trajectory " + (tmp / "traj.txt").string(),
+      tmp.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr(third.string()));
   EXPECT_FALSE(fs::exists(tmp / "scene.jsonl"));
@@ -206,7 +206,8 @@ TEST(SovdReplay, WritesOneTumLinePerFrameWithTheFirstFrameAsTheWorld) {
   TempDir tmp;
   test::write_small_recording(tmp / "rec", 3, 96, 64);
   const auto r = test::run_command(
-      sovd() + " replay " + (tmp / "rec").string() + " --trajectory " + (tmp / "traj.txt").string(), tmp.path());
+      sovd() + " replay " + (tmp / "rec").string() + " --trajectory " + (tmp / "traj.txt").string(),
+      tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(tmp / "traj.txt");
   ASSERT_EQ(lines.size(), 3u);
@@ -221,10 +222,12 @@ TEST(SovdReplay, WritesOneTumLinePerFrameWithTheFirstFrameAsTheWorld) {
     EXPECT_FALSE(in >> rest) << "eight fields: " << lines[i];
     // Seconds with all nine digits of the nanosecond timestamp.
     const std::int64_t ns = 1'000'000'000LL + static_cast<std::int64_t>(i) * 66'666'667LL;
-    EXPECT_EQ(t, std::to_string(ns / 1'000'000'000) + "." + std::to_string(ns % 1'000'000'000 + 1'000'000'000).substr(1));
+    EXPECT_EQ(t, std::to_string(ns / 1'000'000'000) + "." +
+                     std::to_string(ns % 1'000'000'000 + 1'000'000'000).substr(1));
     EXPECT_NEAR(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6], 1.0, 1e-6) << "a unit quaternion";
     if (i == 0) {
-      EXPECT_EQ(lines[0].substr(t.size()), " 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 1.000000000");
+      EXPECT_EQ(lines[0].substr(t.size()),
+                " 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 1.000000000");
     }
   }
 }

@@ -16,7 +16,8 @@ cv::Mat box_mask(const cv::Mat& gt_depth_m, double f_px, double cx, double cy, c
       if (!(z > 0)) continue;
       const float x = (static_cast<float>(u) - static_cast<float>(cx)) * z * inv_f;
       const float y = (static_cast<float>(v) - static_cast<float>(cy)) * z * inv_f;
-      if (x >= box.x_min && x <= box.x_max && y >= box.y_min && y <= box.y_max && z >= box.z_min && z <= box.z_max) {
+      if (x >= box.x_min && x <= box.x_max && y >= box.y_min && y <= box.y_max && z >= box.z_min &&
+          z <= box.z_max) {
         mrow[u] = 255;
       }
     }

@@ -13,11 +13,11 @@ namespace sov::eval {
 
 namespace fs = std::filesystem;
 
-
 void TrajectoryAccumulator::add(TimestampNs t, const Eigen::Isometry3d& T_curr_prev) {
   TimedPose p;
   p.t = t;
-  p.T_world_cam0 = poses_.empty() ? Eigen::Isometry3d::Identity() : poses_.back().T_world_cam0 * T_curr_prev.inverse();
+  p.T_world_cam0 =
+      poses_.empty() ? Eigen::Isometry3d::Identity() : poses_.back().T_world_cam0 * T_curr_prev.inverse();
   poses_.push_back(p);
 }
 
@@ -36,7 +36,8 @@ std::vector<TimedPose> to_timed_poses(const std::vector<recording::PoseSample>& 
 }
 
 Result<TrajectoryMetrics> compare_trajectories(const std::vector<TimedPose>& estimate,
-                                               const std::vector<TimedPose>& ground_truth, TimestampNs tolerance_ns) {
+                                               const std::vector<TimedPose>& ground_truth,
+                                               TimestampNs tolerance_ns) {
   // Pairs by timestamp; both lists are in time order.
   std::vector<std::pair<const TimedPose*, const TimedPose*>> pairs;
   std::size_t j = 0;
@@ -46,7 +47,8 @@ Result<TrajectoryMetrics> compare_trajectories(const std::vector<TimedPose>& est
       pairs.emplace_back(&e, &ground_truth[j]);
   }
   if (pairs.size() < 2)
-    return make_error(ErrorCode::kInvalidInput, "trajectory: fewer than 2 frames match the ground truth in time");
+    return make_error(ErrorCode::kInvalidInput,
+                      "trajectory: fewer than 2 frames match the ground truth in time");
   TrajectoryMetrics m;
   m.matched_frames = static_cast<int>(pairs.size());
   const Eigen::Isometry3d E0_inv = pairs.front().first->T_world_cam0.inverse();

@@ -24,9 +24,13 @@ namespace {
 constexpr TimestampNs kMaxImuGapNs = 50'000'000;  // 10 missed samples at 200 Hz: the gyro is unusable
 constexpr std::uint32_t kRansacSeed = 0x5eed;     // deterministic runs: same input, same output
 
-Status invalid(const std::string& what) { return make_error(ErrorCode::kInvalidInput, "egomotion: " + what); }
+Status invalid(const std::string& what) {
+  return make_error(ErrorCode::kInvalidInput, "egomotion: " + what);
+}
 
-double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+double clamp01(double x) {
+  return std::clamp(x, 0.0, 1.0);
+}
 
 /// T scaled to another frame interval: the rotation vector and the translation times `s`.
 Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s) {
@@ -65,18 +69,22 @@ Eigen::Vector3d triangulate(const cv::Point2f& l, float ur, const StereoCamera& 
 
 Status validate_config(const EgomotionConfig& c) {
   if (c.bucket_px < 8 || c.bucket_px > 1024) return invalid("bucket_px must be 8..1024");
-  if (c.features_per_bucket < 1 || c.features_per_bucket > 64) return invalid("features_per_bucket must be 1..64");
+  if (c.features_per_bucket < 1 || c.features_per_bucket > 64)
+    return invalid("features_per_bucket must be 1..64");
   if (!(c.corner_quality > 0) || c.corner_quality >= 1) return invalid("corner_quality must be in (0, 1)");
   if (!(c.min_corner_gradient >= 0)) return invalid("min_corner_gradient must be >= 0");
   if (c.min_feature_distance_px < 1) return invalid("min_feature_distance_px must be >= 1");
   if (c.max_disparity_px < 8 || c.max_disparity_px > 1024) return invalid("max_disparity_px must be 8..1024");
   if (!(c.min_disparity_px > 0) || c.min_disparity_px >= c.max_disparity_px)
     return invalid("min_disparity_px must be in (0, max_disparity_px)");
-  if (c.stereo_patch_radius < 1 || c.stereo_patch_radius > 7) return invalid("stereo_patch_radius must be 1..7");
-  if (!(c.stereo_uniqueness > 0) || c.stereo_uniqueness > 1) return invalid("stereo_uniqueness must be in (0, 1]");
+  if (c.stereo_patch_radius < 1 || c.stereo_patch_radius > 7)
+    return invalid("stereo_patch_radius must be 1..7");
+  if (!(c.stereo_uniqueness > 0) || c.stereo_uniqueness > 1)
+    return invalid("stereo_uniqueness must be in (0, 1]");
   if (c.klt_window_px < 11 || c.klt_window_px > 51) return invalid("klt_window_px must be 11..51");
   if (c.klt_levels < 0 || c.klt_levels > 6) return invalid("klt_levels must be 0..6");
-  if (c.ransac_iterations < 1 || c.ransac_iterations > 10000) return invalid("ransac_iterations must be 1..10000");
+  if (c.ransac_iterations < 1 || c.ransac_iterations > 10000)
+    return invalid("ransac_iterations must be 1..10000");
   if (!(c.inlier_threshold_px > 0)) return invalid("inlier_threshold_px must be > 0");
   if (c.gn_iterations < 1 || c.gn_iterations > 100) return invalid("gn_iterations must be 1..100");
   if (!(c.huber_px > 0)) return invalid("huber_px must be > 0");
@@ -89,8 +97,10 @@ Status validate_config(const EgomotionConfig& c) {
   if (!(c.max_gyro_disagreement_rad > 0)) return invalid("max_gyro_disagreement_rad must be > 0");
   if (c.gyro_bias_rate < 0 || c.gyro_bias_rate > 1) return invalid("gyro_bias_rate must be in [0, 1]");
   if (c.max_gyro_bias_rad_s < 0) return invalid("max_gyro_bias_rad_s must be >= 0");
-  if (c.fallback_confidence < 0 || c.fallback_confidence > 1) return invalid("fallback_confidence must be in [0, 1]");
-  if (c.max_reference_age < 0 || c.max_reference_age > 100) return invalid("max_reference_age must be 0..100");
+  if (c.fallback_confidence < 0 || c.fallback_confidence > 1)
+    return invalid("fallback_confidence must be in [0, 1]");
+  if (c.max_reference_age < 0 || c.max_reference_age > 100)
+    return invalid("max_reference_age must be 0..100");
   if (c.min_confidence_for_model < 0 || c.min_confidence_for_model > 1)
     return invalid("min_confidence_for_model must be in [0, 1]");
   return {};
@@ -102,7 +112,7 @@ struct Reference {
   std::vector<cv::Point2f> points;
   std::vector<Eigen::Vector3d> p_ref;
   std::vector<float> ur;  ///< right-image column of each point
-  int age = 0;  ///< frames between the reference and the previous frame (0: it is the previous)
+  int age = 0;            ///< frames between the reference and the previous frame (0: it is the previous)
 };
 
 struct EgomotionStage::State {
@@ -124,7 +134,9 @@ struct EgomotionStage::State {
 
 EgomotionStage::EgomotionStage(const EgomotionConfig& config, std::optional<cv::Matx44d> T_imu_cam0,
                                double budget_ms)
-    : Stage("egomotion", budget_ms), config_(config), config_status_(validate_config(config)),
+    : Stage("egomotion", budget_ms),
+      config_(config),
+      config_status_(validate_config(config)),
       state_(std::make_unique<State>()) {
   if (T_imu_cam0) {
     Eigen::Matrix3d R;
@@ -136,9 +148,13 @@ EgomotionStage::EgomotionStage(const EgomotionConfig& config, std::optional<cv::
 
 EgomotionStage::~EgomotionStage() = default;
 
-Eigen::Vector3d EgomotionStage::gyro_bias() const { return state_->gyro_bias; }
+Eigen::Vector3d EgomotionStage::gyro_bias() const {
+  return state_->gyro_bias;
+}
 
-void EgomotionStage::reset() { state_ = std::make_unique<State>(); }
+void EgomotionStage::reset() {
+  state_ = std::make_unique<State>();
+}
 
 Result<MotionEstimate> EgomotionStage::process(const EgomotionInput& in) {
   // OpenCV reports what it cannot do by throwing; nothing may cross the component boundary.
@@ -198,7 +214,8 @@ Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
   // points) plus new corners in the buckets they leave empty.
   auto new_reference = [&](std::vector<cv::Point2f> kept, std::vector<float> kept_ur) {
     cap_per_bucket(kept, kept_ur, left.size(), config_.bucket_px, config_.features_per_bucket);
-    std::vector<cv::Point2f> fresh = detail::detect_bucketed(left.size(), half_deriv, kept, config_, margin, s.workspace);
+    std::vector<cv::Point2f> fresh =
+        detail::detect_bucketed(left.size(), half_deriv, kept, config_, margin, s.workspace);
     const std::vector<float> ur = detail::match_stereo(pyramid, left, right, fresh, config_, s.workspace);
     for (std::size_t i = 0; i < fresh.size(); ++i) {
       if (ur[i] < 0) continue;
@@ -208,7 +225,8 @@ Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
     s.spare_pyramid = std::move(s.ref.pyramid);
     s.ref.pyramid = std::move(pyramid);
     s.ref.p_ref.clear();
-    for (std::size_t i = 0; i < kept.size(); ++i) s.ref.p_ref.push_back(triangulate(kept[i], kept_ur[i], cam));
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      s.ref.p_ref.push_back(triangulate(kept[i], kept_ur[i], cam));
     s.ref.points = std::move(kept);
     s.ref.ur = std::move(kept_ur);
     s.ref.age = 0;
@@ -238,8 +256,9 @@ Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
   }
 
   // Prediction: constant velocity, the gyro's rotation where there is one.
-  Eigen::Isometry3d T_pred_curr_prev =
-      s.have_velocity ? scale_motion(s.velocity_T_curr_prev, dt / s.velocity_dt_s) : Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_pred_curr_prev = s.have_velocity
+                                           ? scale_motion(s.velocity_T_curr_prev, dt / s.velocity_dt_s)
+                                           : Eigen::Isometry3d::Identity();
   if (R_gyro_curr_prev) T_pred_curr_prev.linear() = *R_gyro_curr_prev;
   const Eigen::Isometry3d T_pred_curr_ref = T_pred_curr_prev * s.T_prev_ref;
 
@@ -310,27 +329,30 @@ Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
                                      config_.huber_px, nullptr, 1.0, config_.center_weight_offset);
     inliers = detail::find_inliers(p_ref, obs, cam, T_vision, config_.inlier_threshold_px, &rms);
     if (inliers.size() >= 3) {
-      T_vision = detail::refine_motion(p_ref, obs, cam, inliers, T_vision, config_.gn_iterations, config_.huber_px,
-                                       nullptr, 1.0, config_.center_weight_offset);
+      T_vision = detail::refine_motion(p_ref, obs, cam, inliers, T_vision, config_.gn_iterations,
+                                       config_.huber_px, nullptr, 1.0, config_.center_weight_offset);
       inliers = detail::find_inliers(p_ref, obs, cam, T_vision, config_.inlier_threshold_px, &rms);
     }
-    if (R_prior && inliers.size() >= 3) disagreement = detail::so3_log(T_vision.linear() * R_prior->transpose()).norm();
+    if (R_prior && inliers.size() >= 3)
+      disagreement = detail::so3_log(T_vision.linear() * R_prior->transpose()).norm();
     T_curr_ref = T_vision;
     if (inliers.size() >= 3 && config_.two_view_refinement) {
       T_curr_ref = detail::refine_two_view(p_ref, ref_obs, obs, cam, inliers, T_vision, config_.gn_iterations,
                                            config_.huber_px, R_prior ? &*R_prior : nullptr,
                                            config_.gyro_prior_rad_per_px, config_.center_weight_offset);
     } else if (R_prior && inliers.size() >= 3) {
-      T_curr_ref = detail::refine_motion(p_ref, obs, cam, inliers, T_vision, config_.gn_iterations,
-                                         config_.huber_px, &*R_prior, config_.gyro_prior_rad_per_px,
-                                         config_.center_weight_offset);
+      T_curr_ref =
+          detail::refine_motion(p_ref, obs, cam, inliers, T_vision, config_.gn_iterations, config_.huber_px,
+                                &*R_prior, config_.gyro_prior_rad_per_px, config_.center_weight_offset);
     }
-    const double ratio = obs.empty() ? 0.0 : static_cast<double>(inliers.size()) / static_cast<double>(obs.size());
+    const double ratio =
+        obs.empty() ? 0.0 : static_cast<double>(inliers.size()) / static_cast<double>(obs.size());
     accept = static_cast<int>(inliers.size()) >= config_.min_inliers && ratio >= config_.min_inlier_ratio &&
              rms <= config_.max_rms_px && (!R_prior || disagreement <= config_.max_gyro_disagreement_rad);
     if (accept) {
-      const double c_count = clamp01(static_cast<double>(static_cast<int>(inliers.size()) - config_.min_inliers) /
-                                     (config_.good_inliers - config_.min_inliers));
+      const double c_count =
+          clamp01(static_cast<double>(static_cast<int>(inliers.size()) - config_.min_inliers) /
+                  (config_.good_inliers - config_.min_inliers));
       const double c_ratio = clamp01((ratio - config_.min_inlier_ratio) / (0.8 - config_.min_inlier_ratio));
       const double c_rms = clamp01((config_.max_rms_px - rms) / (0.5 * config_.max_rms_px));
       const double c_gyro = R_prior ? clamp01(1.0 - disagreement / config_.max_gyro_disagreement_rad) : 1.0;
@@ -350,10 +372,12 @@ Result<MotionEstimate> EgomotionStage::process_frame(const EgomotionInput& in) {
       if (R_gyro_imu && s.ref.age == 0) {
         // The gyro measures rate + bias; integrated with the current estimate it over-rotates by
         // (bias - estimate) * dt against vision.
-        const Eigen::Matrix3d R_vis_imu = *R_imu_cam0_ * T_vision.linear().transpose() * R_imu_cam0_->transpose();
+        const Eigen::Matrix3d R_vis_imu =
+            *R_imu_cam0_ * T_vision.linear().transpose() * R_imu_cam0_->transpose();
         const Eigen::Vector3d e = detail::so3_log(R_vis_imu.transpose() * *R_gyro_imu) / dt;
         s.gyro_bias += config_.gyro_bias_rate * e;
-        s.gyro_bias = s.gyro_bias.cwiseMax(-config_.max_gyro_bias_rad_s).cwiseMin(config_.max_gyro_bias_rad_s);
+        s.gyro_bias =
+            s.gyro_bias.cwiseMax(-config_.max_gyro_bias_rad_s).cwiseMin(config_.max_gyro_bias_rad_s);
       }
     }
     s.consecutive_fallbacks = 0;

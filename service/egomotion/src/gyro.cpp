@@ -16,7 +16,9 @@ Eigen::Vector3d so3_log(const Eigen::Matrix3d& R) {
 }
 
 namespace {
-Eigen::Vector3d rate(const recording::ImuSample& s) { return {s.gyro[0], s.gyro[1], s.gyro[2]}; }
+Eigen::Vector3d rate(const recording::ImuSample& s) {
+  return {s.gyro[0], s.gyro[1], s.gyro[2]};
+}
 }  // namespace
 
 std::optional<Eigen::Matrix3d> integrate_gyro(const std::optional<recording::ImuSample>& before,
@@ -29,7 +31,8 @@ std::optional<Eigen::Matrix3d> integrate_gyro(const std::optional<recording::Imu
   // The rate at t_prev: interpolated between the sample before and the first one when known.
   Eigen::Vector3d w_prev = rate(samples.front());
   if (before && before->t < samples.front().t && before->t <= t_prev) {
-    const double a = static_cast<double>(t_prev - before->t) / static_cast<double>(samples.front().t - before->t);
+    const double a =
+        static_cast<double>(t_prev - before->t) / static_cast<double>(samples.front().t - before->t);
     w_prev = (1.0 - a) * rate(*before) + a * rate(samples.front());
   }
   for (const recording::ImuSample& s : samples) {

@@ -56,17 +56,18 @@ double center_weight(const StereoObservation& o, const StereoCamera& cam, double
   return 1.0 / (std::abs(o.ul - cam.cx) / cam.cx + offset);
 }
 
-double reprojection_error2(const Eigen::Vector3d& X_ref, const StereoObservation& obs, const StereoCamera& cam,
-                           const Eigen::Isometry3d& T_curr_ref) {
+double reprojection_error2(const Eigen::Vector3d& X_ref, const StereoObservation& obs,
+                           const StereoCamera& cam, const Eigen::Isometry3d& T_curr_ref) {
   Eigen::Vector3d r;
   if (!residual(X_ref, obs, cam, T_curr_ref, r, nullptr)) return std::numeric_limits<double>::max();
   return r.squaredNorm();
 }
 
-Eigen::Isometry3d refine_motion(const std::vector<Eigen::Vector3d>& X_ref, const std::vector<StereoObservation>& obs,
-                                const StereoCamera& cam, const std::vector<int>& indices, Eigen::Isometry3d T,
-                                int iterations, double huber_px, const Eigen::Matrix3d* R_prior,
-                                double prior_rad_per_px, double center_weight_offset) {
+Eigen::Isometry3d refine_motion(const std::vector<Eigen::Vector3d>& X_ref,
+                                const std::vector<StereoObservation>& obs, const StereoCamera& cam,
+                                const std::vector<int>& indices, Eigen::Isometry3d T, int iterations,
+                                double huber_px, const Eigen::Matrix3d* R_prior, double prior_rad_per_px,
+                                double center_weight_offset) {
   for (int it = 0; it < iterations; ++it) {
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -74,7 +75,8 @@ Eigen::Isometry3d refine_motion(const std::vector<Eigen::Vector3d>& X_ref, const
     Eigen::Matrix<double, 3, 6> J;
     int used = 0;
     for (int i : indices) {
-      if (!residual(X_ref[static_cast<std::size_t>(i)], obs[static_cast<std::size_t>(i)], cam, T, r, &J)) continue;
+      if (!residual(X_ref[static_cast<std::size_t>(i)], obs[static_cast<std::size_t>(i)], cam, T, r, &J))
+        continue;
       const double n = r.norm();
       const double w = center_weight(obs[static_cast<std::size_t>(i)], cam, center_weight_offset) *
                        (n <= huber_px ? 1.0 : huber_px / n);
@@ -98,7 +100,8 @@ Eigen::Isometry3d refine_motion(const std::vector<Eigen::Vector3d>& X_ref, const
   return orthonormalized(T);
 }
 
-Eigen::Isometry3d refine_two_view(std::vector<Eigen::Vector3d>& X_ref, const std::vector<StereoObservation>& ref_obs,
+Eigen::Isometry3d refine_two_view(std::vector<Eigen::Vector3d>& X_ref,
+                                  const std::vector<StereoObservation>& ref_obs,
                                   const std::vector<StereoObservation>& obs, const StereoCamera& cam,
                                   const std::vector<int>& indices, Eigen::Isometry3d T, int iterations,
                                   double huber_px, const Eigen::Matrix3d* R_prior, double prior_rad_per_px,
@@ -121,7 +124,8 @@ Eigen::Isometry3d refine_two_view(std::vector<Eigen::Vector3d>& X_ref, const std
       const auto i = static_cast<std::size_t>(indices[k]);
       Eigen::Vector3d rp, rc;
       Eigen::Matrix<double, 3, 6> Jp_ref, Jc;
-      used[k] = residual(X_ref[i], ref_obs[i], cam, I, rp, &Jp_ref) && residual(X_ref[i], obs[i], cam, T, rc, &Jc);
+      used[k] =
+          residual(X_ref[i], ref_obs[i], cam, I, rp, &Jp_ref) && residual(X_ref[i], obs[i], cam, T, rc, &Jc);
       if (!used[k]) continue;
       // d(projection)/dX: the translation columns are d/dp; d p_curr / d X_ref = R.
       const Eigen::Matrix3d Jx_ref = Jp_ref.rightCols<3>();
@@ -153,9 +157,9 @@ Eigen::Isometry3d refine_two_view(std::vector<Eigen::Vector3d>& X_ref, const std
   return orthonormalized(T);
 }
 
-std::vector<int> find_inliers(const std::vector<Eigen::Vector3d>& X_ref, const std::vector<StereoObservation>& obs,
-                              const StereoCamera& cam, const Eigen::Isometry3d& T, double threshold_px,
-                              double* rms_px) {
+std::vector<int> find_inliers(const std::vector<Eigen::Vector3d>& X_ref,
+                              const std::vector<StereoObservation>& obs, const StereoCamera& cam,
+                              const Eigen::Isometry3d& T, double threshold_px, double* rms_px) {
   std::vector<int> in;
   const double t2 = threshold_px * threshold_px;
   double sum = 0;
@@ -170,8 +174,9 @@ std::vector<int> find_inliers(const std::vector<Eigen::Vector3d>& X_ref, const s
   return in;
 }
 
-RansacResult ransac_motion(const std::vector<Eigen::Vector3d>& X_ref, const std::vector<StereoObservation>& obs,
-                           const StereoCamera& cam, const Eigen::Isometry3d& T_init, const EgomotionConfig& config,
+RansacResult ransac_motion(const std::vector<Eigen::Vector3d>& X_ref,
+                           const std::vector<StereoObservation>& obs, const StereoCamera& cam,
+                           const Eigen::Isometry3d& T_init, const EgomotionConfig& config,
                            std::mt19937& rng) {
   RansacResult best;
   const int n = static_cast<int>(X_ref.size());
@@ -185,8 +190,10 @@ RansacResult ransac_motion(const std::vector<Eigen::Vector3d>& X_ref, const std:
   for (int it = 0; it < std::clamp(needed, min_iterations, config.ransac_iterations); ++it) {
     std::vector<int> sample(3);
     sample[0] = pick(rng);
-    do sample[1] = pick(rng); while (sample[1] == sample[0]);
-    do sample[2] = pick(rng); while (sample[2] == sample[0] || sample[2] == sample[1]);
+    do sample[1] = pick(rng);
+    while (sample[1] == sample[0]);
+    do sample[2] = pick(rng);
+    while (sample[2] == sample[0] || sample[2] == sample[1]);
     const Eigen::Isometry3d T = refine_motion(X_ref, obs, cam, sample, T_init, 6,
                                               std::numeric_limits<double>::infinity(), nullptr, 1.0, 0.0);
     std::vector<int> in = find_inliers(X_ref, obs, cam, T, config.inlier_threshold_px, nullptr);

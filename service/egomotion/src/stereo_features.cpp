@@ -11,7 +11,8 @@
 
 namespace sov::egomotion::detail {
 
-std::vector<cv::Point2f> detect_bucketed(cv::Size grey, const cv::Mat& half_deriv, const std::vector<cv::Point2f>& existing,
+std::vector<cv::Point2f> detect_bucketed(cv::Size grey, const cv::Mat& half_deriv,
+                                         const std::vector<cv::Point2f>& existing,
                                          const EgomotionConfig& config, int margin_px, Workspace& ws) {
   // Shi-Tomasi score at half resolution: a quarter of the cost, and the texture scale (2-6 px) at
   // which smooth surfaces still track well; FAST finds too few corners on such surfaces.
@@ -78,7 +79,8 @@ std::vector<cv::Point2f> detect_bucketed(cv::Size grey, const cv::Mat& half_deri
 
   // One new feature a bucket that has room: its best score, in one pass over the score image
   // (a minMaxLoc a bucket costs more in call overhead than the scan).
-  const double sx = static_cast<double>(grey.width) / hs.width, sy = static_cast<double>(grey.height) / hs.height;
+  const double sx = static_cast<double>(grey.width) / hs.width,
+               sy = static_cast<double>(grey.height) / hs.height;
   const int hm = (margin_px + 1) / 2 + 1;  // margin at half resolution
   std::vector<float> best(count.size(), 0.f);
   std::vector<cv::Point> best_at(count.size(), cv::Point(-1, -1));
@@ -141,7 +143,8 @@ float sad_disparity(const cv::Mat& left, const cv::Mat& right, int u, int v, con
     if (cost[static_cast<std::size_t>(k)] < cost[static_cast<std::size_t>(best)]) best = k;
   int second = std::numeric_limits<int>::max();
   for (int k = 0; k < n; ++k)
-    if (std::abs(k - best) > 1) second = std::min(second, static_cast<int>(cost[static_cast<std::size_t>(k)]));
+    if (std::abs(k - best) > 1)
+      second = std::min(second, static_cast<int>(cost[static_cast<std::size_t>(k)]));
   const int bc = cost[static_cast<std::size_t>(best)];
   if (second != std::numeric_limits<int>::max() && bc >= c.stereo_uniqueness * second) return -1.f;
   if (best == 0 || best == n - 1) return -1.f;  // at the end of the range: no parabola, likely wrong
@@ -182,8 +185,8 @@ std::vector<float> match_stereo(const std::vector<cv::Mat>& left_pyramid, const 
   std::vector<std::uint8_t> status;
   std::vector<float> err;
   const cv::Size win(11, 11);
-  cv::buildOpticalFlowPyramid(right, ws.right_pyramid, win, 0, /*withDerivatives=*/false, cv::BORDER_REFLECT_101,
-                              cv::BORDER_CONSTANT, /*tryReuseInputImage=*/false);
+  cv::buildOpticalFlowPyramid(right, ws.right_pyramid, win, 0, /*withDerivatives=*/false,
+                              cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT, /*tryReuseInputImage=*/false);
   cv::calcOpticalFlowPyrLK(left_pyramid, ws.right_pyramid, lefts, refined, status, err, win, 0,
                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.01),
                            cv::OPTFLOW_USE_INITIAL_FLOW);

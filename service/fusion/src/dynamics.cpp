@@ -79,7 +79,8 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     // A vote needs a few measured pixels: a superpixel of sky with two stray disparities decides nothing.
-    const bool dyn = counts_[k] * sc * sc >= 8 && static_cast<float>(votes_[k]) >= config_.dynamic_vote * static_cast<float>(counts_[k]);
+    const bool dyn = counts_[k] * sc * sc >= 8 &&
+                     static_cast<float>(votes_[k]) >= config_.dynamic_vote * static_cast<float>(counts_[k]);
     votes_[k] = dyn ? 1 : 0;
     if (dyn) ++out.dynamic_superpixels;
   }
@@ -93,10 +94,12 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
       const int* lrow = labels.ptr<int>(std::min(v0 / s, labels.rows - 1));
       std::uint8_t* orow = out.dynamic.ptr<std::uint8_t>(v0);
       for (int x = 0; x * s < w; ++x) {
-        const std::uint8_t val = votes_[static_cast<std::size_t>(lrow[std::min(x, labels.cols - 1)])] != 0 ? 255 : 0;
+        const std::uint8_t val =
+            votes_[static_cast<std::size_t>(lrow[std::min(x, labels.cols - 1)])] != 0 ? 255 : 0;
         std::fill(orow + x * s, orow + std::min(w, (x + 1) * s), val);
       }
-      for (int v = v0 + 1; v < std::min(h, v0 + s); ++v) std::copy(orow, orow + w, out.dynamic.ptr<std::uint8_t>(v));
+      for (int v = v0 + 1; v < std::min(h, v0 + s); ++v)
+        std::copy(orow, orow + w, out.dynamic.ptr<std::uint8_t>(v));
     }
   }
   return out;

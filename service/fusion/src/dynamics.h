@@ -39,7 +39,8 @@ class DynamicsEstimator {
   cv::Mat candidates_, voters_;
   std::vector<int> votes_, counts_;
   std::vector<int> col_label_;
-  cv::Mat dynamic_out_;  ///< the last dynamic map handed out, reused once its consumer dropped it  ///< label column of each input column
+  cv::Mat dynamic_out_;  ///< the last dynamic map handed out, reused once its consumer dropped it  ///< label
+                         ///< column of each input column
 };
 
 }  // namespace sov::fusion

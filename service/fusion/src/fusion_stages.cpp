@@ -11,7 +11,9 @@ struct DynamicsStage::Impl {
 };
 
 DynamicsStage::DynamicsStage(std::shared_ptr<GlobalModel> model, double budget_ms)
-    : Stage("dynamics", budget_ms), model_(std::move(model)), impl_(std::make_unique<Impl>(model_->config())) {}
+    : Stage("dynamics", budget_ms),
+      model_(std::move(model)),
+      impl_(std::make_unique<Impl>(model_->config())) {}
 
 DynamicsStage::~DynamicsStage() = default;
 
@@ -20,7 +22,9 @@ Result<DynamicMap> DynamicsStage::process(const FusionInput& in) {
   return impl_->estimator.estimate(*model_, in);
 }
 
-const cv::Mat& DynamicsStage::candidates() const { return impl_->estimator.candidates(); }
+const cv::Mat& DynamicsStage::candidates() const {
+  return impl_->estimator.candidates();
+}
 
 FusionStage::FusionStage(std::shared_ptr<GlobalModel> model, double budget_ms)
     : Stage("fusion", budget_ms), model_(std::move(model)) {}
@@ -36,7 +40,8 @@ Result<FusedFrame> FusionStage::process(const FusionStageInput& in) {
   return model_->fuse(in.in, in.dynamics != nullptr ? in.dynamics->dynamic : kNoDynamics);
 }
 
-FusionStages make_fusion_stages(const FusionConfig& config, double dynamics_budget_ms, double fusion_budget_ms) {
+FusionStages make_fusion_stages(const FusionConfig& config, double dynamics_budget_ms,
+                                double fusion_budget_ms) {
   auto model = std::make_shared<GlobalModel>(config);
   FusionStages stages;
   stages.dynamics = std::make_unique<DynamicsStage>(model, dynamics_budget_ms);

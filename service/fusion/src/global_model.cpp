@@ -21,7 +21,8 @@ bool motion_trusted(const pipeline::MotionEstimate* m, double min_confidence) {
 
 /// Bilinear grey level of img at (x, y); negative outside the image.
 float sample_bilinear(const cv::Mat& img, float x, float y) {
-  if (!(x >= 0) || !(y >= 0) || x > static_cast<float>(img.cols - 1) || y > static_cast<float>(img.rows - 1)) {
+  if (!(x >= 0) || !(y >= 0) || x > static_cast<float>(img.cols - 1) ||
+      y > static_cast<float>(img.rows - 1)) {
     return -1;
   }
   const int x0 = std::min(static_cast<int>(x), std::max(0, img.cols - 2));
@@ -68,17 +69,20 @@ Status validate_input(const FusionInput& in) {
   if (in.disparity == nullptr) return make_error(ErrorCode::kInvalidInput, "fusion: no disparity map");
   const pipeline::RectifiedGeometry& g = in.frame->geometry;
   if (!(g.f_px > 0) || !(g.baseline_m > 0) || g.size.width <= 0 || g.size.height <= 0) {
-    return make_error(ErrorCode::kInvalidInput, "fusion: geometry needs a positive focal length, baseline and size");
+    return make_error(ErrorCode::kInvalidInput,
+                      "fusion: geometry needs a positive focal length, baseline and size");
   }
   const cv::Mat& grey = in.frame->left_grey;
   if (grey.empty() || grey.type() != CV_8UC1 || grey.size() != g.size) {
     return make_error(ErrorCode::kInvalidInput, "fusion: left_grey must be CV_8UC1 of the geometry's size " +
-                                                    std::to_string(g.size.width) + "x" + std::to_string(g.size.height));
+                                                    std::to_string(g.size.width) + "x" +
+                                                    std::to_string(g.size.height));
   }
   const cv::Mat& d = in.disparity->disparity;
   if (d.empty() || d.type() != CV_32FC1 || d.size() != g.size) {
     return make_error(ErrorCode::kInvalidInput, "fusion: disparity must be CV_32FC1 of the frame's size " +
-                                                    std::to_string(g.size.width) + "x" + std::to_string(g.size.height));
+                                                    std::to_string(g.size.width) + "x" +
+                                                    std::to_string(g.size.height));
   }
   return {};
 }
@@ -99,12 +103,14 @@ Status GlobalModel::predict(const FusionInput& in) {
   stats_ = ModelFrameStats{};
   const int scale = config_.model_downscale;
   if (scale != 1 && scale != 2) {
-    return make_error(ErrorCode::kInvalidInput, "fusion: model_downscale must be 1 or 2, not " + std::to_string(scale));
+    return make_error(ErrorCode::kInvalidInput,
+                      "fusion: model_downscale must be 1 or 2, not " + std::to_string(scale));
   }
   const cv::Size input = f.geometry.size;
   const cv::Size size(input.width / scale, input.height / scale);
   if (size.width < 2 || size.height < 2) {
-    return make_error(ErrorCode::kInvalidInput, "fusion: image too small for model_downscale " + std::to_string(scale));
+    return make_error(ErrorCode::kInvalidInput,
+                      "fusion: image too small for model_downscale " + std::to_string(scale));
   }
   if (input != input_size_ || scale != scale_) {
     // A new resolution (or the first frame): the buffers are sized once per resolution.
@@ -215,7 +221,8 @@ void GlobalModel::build_fusion_map() {
       const ModelPoint& o = points_[static_cast<std::size_t>(idx)];
       const float tol = merge_tolerance_m(z);
       const bool same_surface = (o.p_cam - p.p_cam).squaredNorm() < tol * tol;
-      wins = same_surface ? (p.confidence > o.confidence || (p.confidence == o.confidence && z < zb)) : z < zb;
+      wins =
+          same_surface ? (p.confidence > o.confidence || (p.confidence == o.confidence && z < zb)) : z < zb;
     }
     if (wins) {
       if (idx >= 0) points_[static_cast<std::size_t>(idx)].on_map = 0;
@@ -277,7 +284,6 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
   const int w = size_.width, h = size_.height, sc = scale_;
   const std::uint16_t min_conf = config_.min_confidence;
 
-
   for (int v = 0; v < h; ++v) {
     const float* drow = disp_.ptr<float>(v);
     const std::uint8_t* grow = grey_.ptr<std::uint8_t>(v);
@@ -308,7 +314,9 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       if (a == Association::kFuse) {
         // 3-D mean of the fused measurements (a running average once max_mean_weight is reached).
         // On a dynamic pixel the surface moves: the point follows the measurement instead.
-        const float n = dyn != 0 ? 0.0f : static_cast<float>(std::min<std::uint16_t>(p.confidence, config_.max_mean_weight));
+        const float n =
+            dyn != 0 ? 0.0f
+                     : static_cast<float>(std::min<std::uint16_t>(p.confidence, config_.max_mean_weight));
         const float k = 1.0f / (n + 1.0f);
         p.p_cam += k * (m - p.p_cam);
         p.grey += k * (grey - p.grey);
@@ -319,7 +327,8 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
         ++stats_.merged;
         continue;
       }
-      if (a == Association::kConflict && (p.p_cam - m).norm() < merge_tolerance_m(m.z())) ++stats_.conflicts_near;
+      if (a == Association::kConflict && (p.p_cam - m).norm() < merge_tolerance_m(m.z()))
+        ++stats_.conflicts_near;
       // A tracked static point on a static pixel that does not explain the measurement is kept
       // against what is likely a stereo outlier, unless it happens again: then the point is a
       // ghost the camera sees through, or something new stands in front of it.
@@ -418,8 +427,10 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       // that footprint (half a pixel more for the rounding of its position), so a surface seen from
       // nearer than when it was first measured stays closed instead of breaking into dots.
       const float hs = std::min(kMaxSplatHalfPx, 0.5f * p.z_created / z + 0.25f);
-      const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))), u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
-      const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))), v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
+      const int u0 = std::max(0, static_cast<int>(std::ceil(uf - hs))),
+                u1 = std::min(w - 1, static_cast<int>(std::floor(uf + hs)));
+      const int v0 = std::max(0, static_cast<int>(std::ceil(vf - hs))),
+                v1 = std::min(h - 1, static_cast<int>(std::floor(vf + hs)));
       for (int vv = v0; vv <= v1; ++vv) {
         float* drow = splat_.ptr<float>(vv);
         for (int uu = u0; uu <= u1; ++uu) {
@@ -428,9 +439,11 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       }
     }
     if ((confident && p.dynamic == 0) || p.dynamic != 0) {
-      result.points.push_back(SegmentationPoint{
-          p.p_cam, static_cast<float>(p.confidence), p.dynamic != 0,
-          {std::clamp(round_px(s * uf + s_off), 0, wi - 1), std::clamp(round_px(s * vf + s_off), 0, hi - 1)}});
+      result.points.push_back(SegmentationPoint{p.p_cam,
+                                                static_cast<float>(p.confidence),
+                                                p.dynamic != 0,
+                                                {std::clamp(round_px(s * uf + s_off), 0, wi - 1),
+                                                 std::clamp(round_px(s * vf + s_off), 0, hi - 1)}});
     }
   }
   // The fused depth at input size: each model pixel is its sc x sc block (an odd last row or

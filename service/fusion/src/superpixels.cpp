@@ -48,8 +48,8 @@ void GridSlic::segment(const cv::Mat& grey, const cv::Mat& disparity, const Supe
       const int x = std::min(w - 1, static_cast<int>((static_cast<float>(gx) + 0.5f) * cell_w));
       const int y = std::min(h - 1, static_cast<int>((static_cast<float>(gy) + 0.5f) * cell_h));
       centres_[static_cast<std::size_t>(gy * grid_x_ + gx)] =
-          Centre{static_cast<float>(x), static_cast<float>(y), static_cast<float>(small_grey_.at<std::uint8_t>(y, x)),
-                 disp_at(x, y)};
+          Centre{static_cast<float>(x), static_cast<float>(y),
+                 static_cast<float>(small_grey_.at<std::uint8_t>(y, x)), disp_at(x, y)};
     }
   }
   const float spatial = (params.compactness * params.compactness) / (step_ * step_);
@@ -61,7 +61,8 @@ void GridSlic::segment(const cv::Mat& grey, const cv::Mat& disparity, const Supe
   cv::max(small_disp_, 0.0f, disp_f_);
   cell_of_x_.resize(static_cast<std::size_t>(w) + 1);
   for (int x = 0; x < w; ++x) {
-    cell_of_x_[static_cast<std::size_t>(x)] = std::min(grid_x_ - 1, static_cast<int>(static_cast<float>(x) / cell_w));
+    cell_of_x_[static_cast<std::size_t>(x)] =
+        std::min(grid_x_ - 1, static_cast<int>(static_cast<float>(x) / cell_w));
   }
   cell_of_x_[static_cast<std::size_t>(w)] = grid_x_;  // sentinel: ends the last run
   for (int it = 0; it < std::max(1, params.iterations); ++it) {

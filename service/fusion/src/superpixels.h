@@ -14,7 +14,7 @@ struct SuperpixelParams {
   int max_superpixels = 500;
   int max_width = 320;
   int iterations = 4;
-  float compactness = 12;        ///< grey levels equivalent to one grid step
+  float compactness = 12;         ///< grey levels equivalent to one grid step
   float disparity_weight = 4.0f;  ///< grey levels per pixel of disparity
 };
 

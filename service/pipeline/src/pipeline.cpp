@@ -7,7 +7,8 @@ Pipeline::Pipeline(const recording::StereoCalibration& calib, const PipelineConf
       disparity_(std::make_unique<DisparityStage>(config.disparity, config.disparity_budget_ms)),
       egomotion_(std::make_unique<egomotion::EgomotionStage>(config.egomotion, calib.T_imu_cam0,
                                                              config.egomotion_budget_ms)),
-      fusion_(fusion::make_fusion_stages(config.fusion, config.dynamics_budget_ms, config.fusion_budget_ms)) {}
+      fusion_(fusion::make_fusion_stages(config.fusion, config.dynamics_budget_ms, config.fusion_budget_ms)) {
+}
 
 PipelineOutput Pipeline::process(const StereoFrame& frame) {
   PipelineOutput out;

@@ -20,7 +20,8 @@ namespace {
 /// holds only ~16 digits), through a double for other forms (exponents).
 std::optional<TimestampNs> parse_seconds(const std::string& text) {
   const bool plain = !text.empty() && text.find_first_not_of("0123456789.") == std::string::npos &&
-                     std::count(text.begin(), text.end(), '.') <= 1 && text.find_first_of("0123456789") != std::string::npos;
+                     std::count(text.begin(), text.end(), '.') <= 1 &&
+                     text.find_first_of("0123456789") != std::string::npos;
   if (plain) {
     const auto dot = text.find('.');
     const std::string whole = text.substr(0, dot);
@@ -56,7 +57,8 @@ Result<std::vector<TimedPose>> read_tum_trajectory(const fs::path& file) {
     double v[8];
     v[0] = 0;
     for (double& x : std::span(v).subspan(1)) {
-      if (!(ss >> x) || !std::isfinite(x)) return make_error(ErrorCode::kInvalidInput, where + "expected 8 numbers");
+      if (!(ss >> x) || !std::isfinite(x))
+        return make_error(ErrorCode::kInvalidInput, where + "expected 8 numbers");
     }
     std::string rest;
     if (ss >> rest) return make_error(ErrorCode::kInvalidInput, where + "more than 8 values");

@@ -29,8 +29,8 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
   for (std::size_t i = 0; i < n; ++i) {
     auto images = reader->load_frame(i);
     if (!images) return images.error();
-    pipeline::StereoFrame frame{images->t, static_cast<std::int64_t>(i), std::move(images->left),
-                                std::move(images->right), {}};
+    pipeline::StereoFrame frame{
+        images->t, static_cast<std::int64_t>(i), std::move(images->left), std::move(images->right), {}};
     // The IMU samples of (previous frame, this frame]: what the daemon's IMU thread delivers.
     while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
     while (next_imu < imu.size() && imu[next_imu].t <= frame.t) frame.imu.push_back(imu[next_imu++]);

@@ -1,6 +1,5 @@
 #include "replay_outputs.h"
 
-
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/recording/recording.h"
 #include "sov/recording/tum_trajectory.h"
@@ -100,6 +99,5 @@ cv::Mat encode_depth_mm_u16(const cv::Mat& depth_m) {
   mm.convertTo(out, CV_16U);  // rounds; <= 0 saturates to 0
   return out;
 }
-
 
 }  // namespace sov::replay

@@ -22,7 +22,9 @@ struct DepthDeviation {
   long long covered = 0;    ///< of them, with an estimate
   double sum_relative = 0;  ///< sum of |z - z_gt| / z_gt over covered pixels
   double mean() const { return covered ? sum_relative / static_cast<double>(covered) : 0.0; }
-  double coverage() const { return pixels ? static_cast<double>(covered) / static_cast<double>(pixels) : 0.0; }
+  double coverage() const {
+    return pixels ? static_cast<double>(covered) / static_cast<double>(pixels) : 0.0;
+  }
   void add(const DepthDeviation& o) {
     pixels += o.pixels;
     covered += o.covered;

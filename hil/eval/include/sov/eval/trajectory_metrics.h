@@ -37,9 +37,9 @@ std::vector<TimedPose> to_timed_poses(const std::vector<recording::PoseSample>& 
 /// within the tolerance), both relative to the first such frame.
 struct TrajectoryMetrics {
   int matched_frames = 0;
-  double path_length_m = 0;          ///< along the ground truth
-  double end_error_m = 0;            ///< position error at the last matched frame
-  double end_drift_percent = 0;      ///< end_error_m / path_length_m * 100 (0 without motion)
+  double path_length_m = 0;      ///< along the ground truth
+  double end_error_m = 0;        ///< position error at the last matched frame
+  double end_drift_percent = 0;  ///< end_error_m / path_length_m * 100 (0 without motion)
   double max_position_error_m = 0;
   double rms_position_error_m = 0;
   double end_rotation_error_deg = 0;

@@ -26,30 +26,30 @@ namespace sov::egomotion {
 /// KITTI odometry clip (car), 1280x720 and 1226x370.
 struct EgomotionConfig {
   // Features.
-  int bucket_px = 32;             ///< side of the square buckets features are spread over, pixels
-  int features_per_bucket = 1;    ///< a bucket with fewer tracked features gets its best new corner
-  double corner_quality = 1e-4;   ///< Shi-Tomasi score relative to the frame's best
+  int bucket_px = 32;            ///< side of the square buckets features are spread over, pixels
+  int features_per_bucket = 1;   ///< a bucket with fewer tracked features gets its best new corner
+  double corner_quality = 1e-4;  ///< Shi-Tomasi score relative to the frame's best
   /// Absolute floor of the Shi-Tomasi score, as the rms gradient (grey levels/px, at half
   /// resolution) along the weaker axis of a 5x5 patch: a blank or blurred image yields no corners.
   double min_corner_gradient = 0.6;
   int min_feature_distance_px = 8;  ///< a new corner this close to a tracked one is dropped
 
   // Stereo matching (rectified: same row).
-  int max_disparity_px = 192;     ///< search range 0..max, pixels (0.55 m at f = 700 px, b = 0.15 m)
-  double min_disparity_px = 1.0;  ///< nearer to infinity than this: no usable depth, dropped
-  int stereo_patch_radius = 4;    ///< SAD patch (2r+1)^2
+  int max_disparity_px = 192;      ///< search range 0..max, pixels (0.55 m at f = 700 px, b = 0.15 m)
+  double min_disparity_px = 1.0;   ///< nearer to infinity than this: no usable depth, dropped
+  int stereo_patch_radius = 4;     ///< SAD patch (2r+1)^2
   double stereo_uniqueness = 0.9;  ///< best SAD must be below this times the second best
 
   // Temporal tracking.
-  int klt_window_px = 21;         ///< KLT window side, pixels
-  int klt_levels = 3;             ///< pyramid levels above the full resolution
-  double fb_check_px = 1.0;       ///< forward-backward (circular) check, pixels; <= 0: off
+  int klt_window_px = 21;    ///< KLT window side, pixels
+  int klt_levels = 3;        ///< pyramid levels above the full resolution
+  double fb_check_px = 1.0;  ///< forward-backward (circular) check, pixels; <= 0: off
 
   // Robust estimation.
-  int ransac_iterations = 100;    ///< upper bound; adaptive stop at 99.9 % confidence
+  int ransac_iterations = 100;       ///< upper bound; adaptive stop at 99.9 % confidence
   double inlier_threshold_px = 2.0;  ///< on the norm of the (u_l, v_l, u_r) reprojection error
-  int gn_iterations = 10;         ///< Gauss-Newton iterations of the final refinement
-  double huber_px = 1.0;          ///< Huber loss knee of the final refinement, pixels
+  int gn_iterations = 10;            ///< Gauss-Newton iterations of the final refinement
+  double huber_px = 1.0;             ///< Huber loss knee of the final refinement, pixels
   /// Final refinement as a two-view bundle adjustment (pose and points, both pairs' reprojection
   /// errors) instead of pose-only Gauss-Newton against the reference's triangulated points.
   bool two_view_refinement = true;
@@ -62,12 +62,12 @@ struct EgomotionConfig {
   // Acceptance of the vision estimate (otherwise the gyro fallback).
   int min_inliers = 20;
   double min_inlier_ratio = 0.25;
-  double max_rms_px = 1.5;                 ///< inlier RMS reprojection error
+  double max_rms_px = 1.5;                   ///< inlier RMS reprojection error
   double max_gyro_disagreement_rad = 0.035;  ///< vision-only vs gyro rotation per frame (2 deg)
-  int good_inliers = 150;                  ///< inlier count that earns full confidence
+  int good_inliers = 150;                    ///< inlier count that earns full confidence
 
   // Gyro and fallback.
-  double gyro_bias_rate = 0.1;    ///< EMA gain of the bias estimate per confident frame
+  double gyro_bias_rate = 0.1;        ///< EMA gain of the bias estimate per confident frame
   double max_gyro_bias_rad_s = 0.05;  ///< bias estimates are clamped to this, rad/s per axis
   double fallback_confidence = 0.2;   ///< confidence of a gyro-only estimate (halved every frame)
   /// Frames the last good reference is kept while vision fails, so that the first good frame

@@ -72,8 +72,8 @@ struct FusionConfig {
   /// A failed fusion counts as a dynamic measurement when the colour difference map (previous
   /// image remapped through the model's predicted flow, against the current image) exceeds this.
   float dynamic_grey_levels = 4.0f;
-  int max_superpixels = 500;          ///< the paper: 500 a frame
-  float dynamic_vote = 0.5f;          ///< a superpixel is dynamic when >= this share of its points are
+  int max_superpixels = 500;  ///< the paper: 500 a frame
+  float dynamic_vote = 0.5f;  ///< a superpixel is dynamic when >= this share of its points are
   /// Superpixels are computed on the image downscaled to this width. 160 against 320 on
   /// people_crossing seed 1 (sov-eval-fusion): recall 93.7 against 93.8 %, false positives 1.01
   /// against 1.26 %, a quarter of the time (SLIC was ~5 ms of the 1280x720 frame).

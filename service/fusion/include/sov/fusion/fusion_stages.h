@@ -40,7 +40,7 @@ struct SegmentationPoint {
   Eigen::Vector3f p_cam;  ///< current camera frame, metres
   float confidence = 0;   ///< frames tracked
   bool dynamic = false;
-  cv::Point2i pixel;      ///< its projection in the current left image
+  cv::Point2i pixel;  ///< its projection in the current left image
 };
 
 /// \brief The fused model after a frame.
@@ -99,6 +99,7 @@ struct FusionStages {
 };
 
 /// \brief Builds both stages around a new GlobalModel with this configuration.
-FusionStages make_fusion_stages(const FusionConfig& config, double dynamics_budget_ms, double fusion_budget_ms);
+FusionStages make_fusion_stages(const FusionConfig& config, double dynamics_budget_ms,
+                                double fusion_budget_ms);
 
 }  // namespace sov::fusion

@@ -21,7 +21,7 @@ namespace sov::fusion {
 
 /// \brief One model point.
 struct ModelPoint {
-  Eigen::Vector3f p_cam;  ///< current camera frame, metres
+  Eigen::Vector3f p_cam;            ///< current camera frame, metres
   Eigen::Vector2f uv_prev{-1, -1};  ///< its projection in the previous frame's image (px)
   float grey = 0;                   ///< mean grey level of the fused measurements
   float z_created = 0;              ///< depth when it was created: its footprint is z_created / f
@@ -31,9 +31,9 @@ struct ModelPoint {
   std::uint8_t misses = 0;          ///< consecutive frames it did not explain its pixel's measurement
   std::uint8_t dynamic = 0;         ///< marked dynamic
   std::uint8_t measured = 0;        ///< fused with (or created from) a measurement this frame
-  std::uint8_t drop = 0;            ///< to be removed (contradicted by a measurement outside the VOI, soft reset)
-  std::uint8_t on_map = 0;          ///< the fusion map associates it with a pixel this frame
-  std::uint8_t fresh = 0;           ///< created this frame (it does not age until the next one)
+  std::uint8_t drop = 0;    ///< to be removed (contradicted by a measurement outside the VOI, soft reset)
+  std::uint8_t on_map = 0;  ///< the fusion map associates it with a pixel this frame
+  std::uint8_t fresh = 0;   ///< created this frame (it does not age until the next one)
 };
 
 /// \brief Counters of the last frame, for tests and diagnostics.
@@ -55,7 +55,9 @@ enum class Association : std::uint8_t {
 };
 
 /// \brief Nearest pixel of an image coordinate (negative for anything left of / above -0.5).
-inline int round_px(float x) { return static_cast<int>(x + 0.5f) - (x < -0.5f ? 1 : 0); }
+inline int round_px(float x) {
+  return static_cast<int>(x + 0.5f) - (x < -0.5f ? 1 : 0);
+}
 
 /// \brief A measurement of the current frame: the 3-D point of a pixel with a disparity.
 struct Measurement {
@@ -81,7 +83,8 @@ class GlobalModel {
     if (!(d > 0)) return {};
     const float z = fb_ / d;
     if (z < config_.min_depth_m) return {};
-    return {Eigen::Vector3f((static_cast<float>(u) - cx_) * z * inv_f_, (static_cast<float>(v) - cy_) * z * inv_f_, z),
+    return {Eigen::Vector3f((static_cast<float>(u) - cx_) * z * inv_f_,
+                            (static_cast<float>(v) - cy_) * z * inv_f_, z),
             true};
   }
   /// \brief Compares the measurement m on pixel (u, v) with the model point there (the pixel must
@@ -98,7 +101,8 @@ class GlobalModel {
   /// where that is more (far away).
   float merge_tolerance_m(float z) const {
     // merge_disparity_px is in input pixels: f*b at input size is fb_ * scale_.
-    return std::max(config_.merge_distance_m, z * z * config_.merge_disparity_px / (fb_ * static_cast<float>(scale_)));
+    return std::max(config_.merge_distance_m,
+                    z * z * config_.merge_disparity_px / (fb_ * static_cast<float>(scale_)));
   }
 
   const FusionConfig& config() const { return config_; }
@@ -138,8 +142,8 @@ class GlobalModel {
   std::vector<ModelPoint> next_;  ///< the survivors of a frame, in pixel order, then swapped in
   std::size_t capacity_ = 0;
   cv::Mat fusion_map_, zbuf_, prev_grey_, colour_diff_, assoc_;
-  cv::Mat splat_;      ///< the confident points drawn at model size, before the fused depth
-  cv::Mat depth_out_;  ///< the last fused depth handed out, reused once its consumer dropped it
+  cv::Mat splat_;        ///< the confident points drawn at model size, before the fused depth
+  cv::Mat depth_out_;    ///< the last fused depth handed out, reused once its consumer dropped it
   cv::Mat grey_, disp_;  ///< this frame's grey and disparity (px at model size) at model size
   /// Intrinsics at model size (a model pixel's centre is its block's centre), and f*b at model size
   /// (z = fb_ / d for a disparity d in model pixels).

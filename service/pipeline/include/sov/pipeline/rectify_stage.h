@@ -3,9 +3,9 @@
 // distortion removal and row alignment with OpenCV's stereoRectify maps; the identity (no copy)
 // when the recording is already rectified.
 
+#include "sov/recording/calibration.h"
 #include "sov/stage/frames.h"
 #include "sov/stage/stage.h"
-#include "sov/recording/calibration.h"
 
 namespace sov::pipeline {
 
