@@ -1,4 +1,4 @@
 # sov-bench: the whole pipeline on a simulated walk, per-stage timings and memory (issue 3 part 5).
 sov_add_executable(sov-bench
   SOURCES sov_bench_main.cpp process_memory.cpp
-  DEPS sov_replay sov_sim sov_common)
+  DEPS sov_replay sov_sim sov_eval sov_common)

@@ -17,18 +17,14 @@
 
 #include "process_memory.h"
 #include "sov/common/cli.h"
+#include "sov/eval/percentile.h"
 #include "sov/replay/replay.h"
 #include "sov/sim/simulator.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+using sov::eval::percentile;
 
 double mib(std::int64_t kib) {
   return static_cast<double>(kib) / 1024.0;

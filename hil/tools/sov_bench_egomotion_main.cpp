@@ -15,6 +15,7 @@
 
 #include "sov/common/cli.h"
 #include "sov/egomotion/egomotion_stage.h"
+#include "sov/eval/percentile.h"
 #include "sov/eval/trajectory_metrics.h"
 #include "sov/pipeline/rectify_stage.h"
 #include "sov/recording/recording.h"
@@ -85,14 +86,7 @@ Status apply_overrides(const std::string& text, egomotion::EgomotionConfig& c) {
   return egomotion::validate_config(c);
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(
-      std::clamp(p / 100.0 * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)) +
-      0.5);
-  return v[std::min(i, v.size() - 1)];
-}
+using eval::percentile;
 
 /// CPU time of the whole process (all threads), ms: unlike the wall clock it does not count the
 /// time other programs on a shared machine take the cores away.

@@ -19,6 +19,7 @@
 #include "sov/common/cli.h"
 #include "sov/egomotion/egomotion_stage.h"
 #include "sov/eval/fusion_metrics.h"
+#include "sov/eval/percentile.h"
 #include "sov/fusion/fusion_stages.h"
 #include "sov/pipeline/disparity_stage.h"
 #include "sov/pipeline/rectify_stage.h"
@@ -46,11 +47,7 @@ double thread_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5)];
-}
+using eval::percentile;
 
 /// Where the fused error is: per class of pixel (0 smooth static, 1 depth edge, 2 dynamic), the
 /// covered pixels, the fused and the single-frame relative error summed over them, the signed fused
