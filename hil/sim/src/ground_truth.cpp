@@ -62,39 +62,61 @@ scene::GroundPlane ground_plane_in_camera(const Eigen::Isometry3d& T_world_cam) 
   return g;
 }
 
-std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
-                                                const Eigen::Isometry3d& T_world_cam,
-                                                const VolumeOfInterest& voi,
-                                                const FreeSpaceOptions& options) {
+namespace {
+
+/// The blockers of the free corridor and the heading frame at the camera's foot point.
+struct CorridorGeometry {
   std::vector<Footprint> blockers;
+  Vector2d foot, heading, right;
+  Vector2d direction(double azimuth_deg) const {
+    const double a = azimuth_deg * kPi / 180.0;
+    return Vector2d(std::cos(a) * heading + std::sin(a) * right);
+  }
+};
+
+CorridorGeometry corridor_geometry(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
+                                   const VolumeOfInterest& voi) {
+  CorridorGeometry g;
   for (const PlacedPrimitive& pp : snapshot.prims) {
     Vector3d lo, hi;
     pp.prim.bounds(&lo, &hi);
     const bool blocks =
         pp.prim.kind == PrimitiveKind::kPit || (hi.z() > kMinBlockerHeightM && lo.z() < voi.up_m);
-    if (blocks) blockers.push_back({lo.head<2>(), hi.head<2>()});
+    if (blocks) g.blockers.push_back({lo.head<2>(), hi.head<2>()});
   }
-  const Vector2d foot = T_world_cam.translation().head<2>();
+  g.foot = T_world_cam.translation().head<2>();
   const Vector3d z_axis = T_world_cam.linear().col(2);
-  const Vector2d heading = z_axis.head<2>().normalized();
-  const Vector2d right(heading.y(), -heading.x());
-  auto direction = [&](double azimuth_deg) {
-    const double a = azimuth_deg * kPi / 180.0;
-    return Vector2d(std::cos(a) * heading + std::sin(a) * right);
-  };
+  g.heading = z_axis.head<2>().normalized();
+  g.right = Vector2d(g.heading.y(), -g.heading.x());
+  return g;
+}
+
+}  // namespace
+
+double true_corridor_depth(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
+                           double azimuth_deg, double width_m, const VolumeOfInterest& voi) {
+  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi);
+  return corridor_depth(g.blockers, g.foot, g.direction(azimuth_deg), width_m, voi.forward_m);
+}
+
+std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
+                                                const Eigen::Isometry3d& T_world_cam,
+                                                const VolumeOfInterest& voi,
+                                                const FreeSpaceOptions& options) {
+  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi);
   // Azimuths by increasing |a| (0, -1, +1, -2, ...): the first strictly deeper one wins.
   double best_az = 0, best_depth = -1;
   const int steps = static_cast<int>(std::floor(options.max_azimuth_deg / options.step_deg + 1e-9));
   for (int k = 0; k <= 2 * steps; ++k) {
     const int i = (k + 1) / 2 * (k % 2 == 1 ? -1 : 1);
     const double az = i * options.step_deg;
-    const double depth = corridor_depth(blockers, foot, direction(az), options.min_width_m, voi.forward_m);
+    const double depth = corridor_depth(g.blockers, g.foot, g.direction(az), options.min_width_m, voi.forward_m);
     if (depth > best_depth + 1e-9) best_depth = depth, best_az = az;
   }
   if (best_depth <= 0) return std::nullopt;
   double width = options.min_width_m;
   for (double w = options.min_width_m + 0.05; w <= options.max_width_m + 1e-9; w += 0.05) {
-    if (corridor_depth(blockers, foot, direction(best_az), w, voi.forward_m) < best_depth - 1e-9) break;
+    if (corridor_depth(g.blockers, g.foot, g.direction(best_az), w, voi.forward_m) < best_depth - 1e-9) break;
     width = w;
   }
   return scene::FreeSpace{best_az, best_depth, width};
@@ -185,6 +207,21 @@ cv::Mat depth_to_disparity_u16(const cv::Mat& depth_m, const CameraModel& camera
     for (int u = 0; u < depth_m.cols; ++u) {
       const long d = z[u] > 0 ? static_cast<long>(fb256 / z[u] + 0.5) : 0;
       o[u] = static_cast<std::uint16_t>(d > 65535 ? 0 : d);
+    }
+  }
+  return out;
+}
+
+cv::Mat ids_to_labels_u16(const cv::Mat& ids) {
+  cv::Mat out(ids.size(), CV_16UC1);
+  for (int v = 0; v < ids.rows; ++v) {
+    const auto* in = ids.ptr<std::int32_t>(v);
+    auto* o = out.ptr<std::uint16_t>(v);
+    for (int u = 0; u < ids.cols; ++u) {
+      const std::int32_t id = in[u];
+      o[u] = id == kGroundId ? scene::kLabelGround
+             : id <= 0       ? scene::kLabelNone
+                             : static_cast<std::uint16_t>(std::min<std::int32_t>(id, scene::kMaxObjectLabel));
     }
   }
   return out;

@@ -20,7 +20,7 @@ namespace {
 /// One frame's files, handed from the rendering thread to the writer thread.
 struct FrameFiles {
   TimestampNs t = 0;
-  cv::Mat left, right, depth_mm, disparity;
+  cv::Mat left, right, depth_mm, disparity, labels;
   recording::PoseSample pose;
   std::string objects_json;
 };
@@ -83,6 +83,7 @@ class WriterThread {
     if (auto s = writer_->add_frame(f.t, f.left, f.right); !s) return s;
     if (auto s = writer_->add_gt_depth(f.t, f.depth_mm); !s) return s;
     if (auto s = writer_->add_gt_disparity(f.t, f.disparity); !s) return s;
+    if (auto s = writer_->add_gt_labels(f.t, f.labels); !s) return s;
     return writer_->add_gt_objects(f.objects_json);
   }
 
@@ -201,6 +202,7 @@ Status write_recording_impl(const SimOptions& o, SimStats* stats) {
         t0 = std::chrono::steady_clock::now();
         f.depth_mm = depth_to_mm_u16(left.depth);
         f.disparity = depth_to_disparity_u16(left.depth, su.camera);
+        f.labels = ids_to_labels_u16(left.ids);
         f.objects_json =
             scene::to_json_line(extract_scene_frame(su.scene, snap, su.camera, T_world_cam0, left, t, k));
         gt_ms += ms_since(t0);

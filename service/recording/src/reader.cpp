@@ -264,4 +264,9 @@ Result<cv::Mat> RecordingReader::load_gt_disparity(std::size_t i) const {
                              calib_.image_size());
 }
 
+Result<cv::Mat> RecordingReader::load_gt_labels(std::size_t i) const {
+  return load_u16_if_present(dir_ / "gt" / "labels" / (std::to_string(frames_.at(i).t) + ".png"),
+                             calib_.image_size());
+}
+
 }  // namespace sov::recording

@@ -167,6 +167,11 @@ Status RecordingWriter::add_gt_disparity(TimestampNs t, const cv::Mat& disparity
   return write_gt_u16(impl_->dir / "gt" / "disparity", t, disparity_x256_u16, impl_->calib.image_size());
 }
 
+Status RecordingWriter::add_gt_labels(TimestampNs t, const cv::Mat& labels_u16) {
+  if (auto st = impl_->check_open(); !st) return st;
+  return write_gt_u16(impl_->dir / "gt" / "labels", t, labels_u16, impl_->calib.image_size());
+}
+
 Status RecordingWriter::add_gt_objects(const std::string& json_line) {
   Impl& m = *impl_;
   if (auto st = m.check_open(); !st) return st;

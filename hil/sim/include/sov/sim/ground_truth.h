@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include "sov/common/time.h"
+#include "sov/scene/labels.h"
 #include "sov/scene/scene_frame.h"
 #include "sov/sim/renderer.h"
 #include "sov/sim/scene.h"
@@ -58,6 +59,12 @@ std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
                                                 const VolumeOfInterest& voi = {},
                                                 const FreeSpaceOptions& options = {});
 
+/// \brief The depth (m, at most voi.forward_m) up to which the corridor of width_m along azimuth_deg
+/// (relative to the heading, + right) from the camera's foot point is free of the blockers
+/// true_free_space uses; 0 when it is blocked at once.
+double true_corridor_depth(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
+                           double azimuth_deg, double width_m, const VolumeOfInterest& voi = {});
+
 /// \brief The scene frame of cam0's view (see the header comment for what it lists).
 scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& snapshot,
                                       const CameraModel& camera, const Eigen::Isometry3d& T_world_cam0,
@@ -68,5 +75,8 @@ scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& s
 cv::Mat depth_to_mm_u16(const cv::Mat& depth_m);
 /// \brief Disparity f*b/z times 256, rounded, uint16; 0 where no depth or it would overflow.
 cv::Mat depth_to_disparity_u16(const cv::Mat& depth_m, const CameraModel& camera);
+/// \brief A view's ids (CV_32S) as scene labels (sov/scene/labels.h): sky 0, ground 65535, an
+/// object its id.
+cv::Mat ids_to_labels_u16(const cv::Mat& ids);
 
 }  // namespace sov::sim

@@ -70,6 +70,8 @@ class RecordingReader {
   /// an empty Mat when the recording has none for that frame.
   Result<cv::Mat> load_gt_depth(std::size_t i) const;
   Result<cv::Mat> load_gt_disparity(std::size_t i) const;
+  /// gt/labels/<t>.png (uint16 scene labels, sov/scene/labels.h) of frame i; empty when absent.
+  Result<cv::Mat> load_gt_labels(std::size_t i) const;
 
  private:
   std::filesystem::path dir_;
@@ -101,6 +103,8 @@ class RecordingWriter {
   Status add_gt_pose(const PoseSample& pose);
   Status add_gt_depth(TimestampNs t, const cv::Mat& depth_mm_u16);
   Status add_gt_disparity(TimestampNs t, const cv::Mat& disparity_x256_u16);
+  /// gt/labels/<t>.png: uint16 per pixel, 0 none (sky), 65535 ground, otherwise the object id.
+  Status add_gt_labels(TimestampNs t, const cv::Mat& labels_u16);
   /// One line of gt/objects.jsonl (a JSON object without a trailing newline).
   Status add_gt_objects(const std::string& json_line);
   /// Flushes and closes every index; the writer is unusable afterwards.
