@@ -110,7 +110,8 @@ std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
   for (int k = 0; k <= 2 * steps; ++k) {
     const int i = (k + 1) / 2 * (k % 2 == 1 ? -1 : 1);
     const double az = i * options.step_deg;
-    const double depth = corridor_depth(g.blockers, g.foot, g.direction(az), options.min_width_m, voi.forward_m);
+    const double depth =
+        corridor_depth(g.blockers, g.foot, g.direction(az), options.min_width_m, voi.forward_m);
     if (depth > best_depth + 1e-9) best_depth = depth, best_az = az;
   }
   if (best_depth <= 0) return std::nullopt;

@@ -19,6 +19,8 @@ int replay_command(int argc, const char* const* argv) {
   p.add_option("--fused-depth-dir", "DIR",
                "one uint16 PNG a frame: the confident fused model's depth, millimetres, 0 = none");
   p.add_option("--trajectory", "FILE", "TUM trajectory `t tx ty tz qx qy qz qw`, first frame = world");
+  p.add_option("--labels-dir", "DIR",
+               "one uint16 PNG a frame: scene labels, 65535 = ground, else the object id, 0 = none");
   p.add_option("--audio-wav", "FILE", "rendered audio (not in this build yet)");
   p.add_option("--belt-log", "FILE", "belt frames sent (not in this build yet)");
   p.add_option("--max-frames", "N", "stop after N frames");
@@ -36,6 +38,7 @@ int replay_command(int argc, const char* const* argv) {
   if (auto v = p.value("--disparity-dir")) options.disparity_dir = *v;
   if (auto v = p.value("--fused-depth-dir")) options.fused_depth_dir = *v;
   if (auto v = p.value("--trajectory")) options.trajectory = *v;
+  if (auto v = p.value("--labels-dir")) options.labels_dir = *v;
   auto max_frames = p.int_value("--max-frames", 0, INT64_MAX);
   if (!max_frames) {
     std::cerr << max_frames.error().message << "\n";

@@ -84,6 +84,8 @@ Result<DynamicMap> DynamicsEstimator::estimate(const GlobalModel& model, const F
     votes_[k] = dyn ? 1 : 0;
     if (dyn) ++out.dynamic_superpixels;
   }
+  out.superpixel_labels = labels.clone();  // ~14 k labels: the tracker's buffer is reused next frame
+  out.superpixel_scale = s;
   out.dynamic = reuse_output(dynamic_out_, g.size, CV_8UC1);
   if (out.dynamic_superpixels == 0) {
     out.dynamic.setTo(0);

@@ -413,6 +413,7 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
     const bool confident = p.confidence >= min_conf;
     if (confident) ++result.confident_points;
     if (p.dynamic != 0) ++result.dynamic_points;
+    const Eigen::Vector2f uv_before = p.uv_prev;  // this point's pixel in the previous frame
     p.uv_prev = {-1, -1};
     if (z <= 1e-3f) continue;
     const float inv_z = 1.0f / z;
@@ -439,11 +440,13 @@ Result<FusedFrame> GlobalModel::fuse(const FusionInput& in, const cv::Mat& dynam
       }
     }
     if ((confident && p.dynamic == 0) || p.dynamic != 0) {
-      result.points.push_back(SegmentationPoint{p.p_cam,
-                                                static_cast<float>(p.confidence),
-                                                p.dynamic != 0,
-                                                {std::clamp(round_px(s * uf + s_off), 0, wi - 1),
-                                                 std::clamp(round_px(s * vf + s_off), 0, hi - 1)}});
+      result.points.push_back(SegmentationPoint{
+          p.p_cam,
+          static_cast<float>(p.confidence),
+          p.dynamic != 0,
+          {std::clamp(round_px(s * uf + s_off), 0, wi - 1), std::clamp(round_px(s * vf + s_off), 0, hi - 1)},
+          uv_before.x() >= 0 ? cv::Point2f(s * uv_before.x() + s_off, s * uv_before.y() + s_off)
+                             : cv::Point2f(-1, -1)});
     }
   }
   // The fused depth at input size: each model pixel is its sc x sc block (an odd last row or

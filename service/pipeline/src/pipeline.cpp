@@ -7,8 +7,9 @@ Pipeline::Pipeline(const recording::StereoCalibration& calib, const PipelineConf
       disparity_(std::make_unique<DisparityStage>(config.disparity, config.disparity_budget_ms)),
       egomotion_(std::make_unique<egomotion::EgomotionStage>(config.egomotion, calib.T_imu_cam0,
                                                              config.egomotion_budget_ms)),
-      fusion_(fusion::make_fusion_stages(config.fusion, config.dynamics_budget_ms, config.fusion_budget_ms)) {
-}
+      fusion_(fusion::make_fusion_stages(config.fusion, config.dynamics_budget_ms, config.fusion_budget_ms)),
+      segmentation_(std::make_unique<segmentation::SegmentationStage>(config.segmentation, calib.T_imu_cam0,
+                                                                      config.segmentation_budget_ms)) {}
 
 PipelineOutput Pipeline::process(const StereoFrame& frame) {
   PipelineOutput out;
@@ -57,6 +58,17 @@ PipelineOutput Pipeline::process(const StereoFrame& frame) {
     note(fused.error());
     return finish();
   }
+  auto seg = runner_.run(*segmentation_,
+                         segmentation::SegmentationInput{&out.disparity, &m, &*fused, &*dynamics, &frame.imu},
+                         timings);
+  if (seg) {
+    out.scene.ground = seg->ground;
+    out.scene.objects = std::move(seg->objects);
+    out.scene.free_space = seg->free_space;
+    out.labels = std::move(seg->labels);
+  } else {
+    note(seg.error());
+  }
   out.dynamic = std::move(dynamics->dynamic);
   out.fused_depth_m = std::move(fused->depth_m);
   out.points = std::move(fused->points);
@@ -65,7 +77,8 @@ PipelineOutput Pipeline::process(const StereoFrame& frame) {
 }
 
 std::vector<const StageBase*> Pipeline::stages() const {
-  return {rectify_.get(), disparity_.get(), egomotion_.get(), fusion_.dynamics.get(), fusion_.fusion.get()};
+  return {rectify_.get(),         disparity_.get(),     egomotion_.get(),
+          fusion_.dynamics.get(), fusion_.fusion.get(), segmentation_.get()};
 }
 
 }  // namespace sov::pipeline

@@ -12,8 +12,8 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
   auto reader = recording::RecordingReader::open(options.recording);
   if (!reader) return reader.error();
 
-  ReplayOutputs outputs(
-      {options.scene_log, options.disparity_dir, options.fused_depth_dir, options.trajectory});
+  ReplayOutputs outputs({options.scene_log, options.disparity_dir, options.fused_depth_dir,
+                         options.trajectory, options.labels_dir});
   if (auto s = outputs.open(); !s) return s.error();
 
   pipeline::Pipeline pipe(reader->calibration(), options.config);
@@ -41,6 +41,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
     if (auto s = outputs.add_disparity(frame.t, out.disparity.disparity); !s) return s.error();
     if (auto s = outputs.add_fused_depth(frame.t, out.fused_depth_m); !s) return s.error();
     if (auto s = outputs.add_pose(frame.t, out.T_world_cam0); !s) return s.error();
+    if (auto s = outputs.add_labels(frame.t, out.labels); !s) return s.error();
     if (observer) observer(frame, out);
     ++summary.frames;
   }

@@ -34,6 +34,7 @@ ReplayOutputs::ReplayOutputs(const ReplayOutputPaths& paths) {
   if (paths.trajectory) trajectory_ = std::make_unique<AtomicTextFile>(*paths.trajectory);
   if (paths.disparity_dir) disparity_ = std::make_unique<FrameImageDir>(*paths.disparity_dir);
   if (paths.fused_depth_dir) fused_depth_ = std::make_unique<FrameImageDir>(*paths.fused_depth_dir);
+  if (paths.labels_dir) labels_ = std::make_unique<FrameImageDir>(*paths.labels_dir);
 }
 
 Status ReplayOutputs::open() {
@@ -41,7 +42,7 @@ Status ReplayOutputs::open() {
     if (!f) continue;
     if (auto s = f->open(); !s) return s;
   }
-  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get()}) {
+  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (!d) continue;
     if (auto s = d->open(); !s) return s;
   }
@@ -78,12 +79,17 @@ Status ReplayOutputs::add_pose(TimestampNs t, const Eigen::Isometry3d& T_world_c
   return write_line(*trajectory_, recording::format_tum_line({t, T_world_cam0}));
 }
 
+Status ReplayOutputs::add_labels(TimestampNs t, const cv::Mat& labels_u16) {
+  if (!labels_ || labels_u16.empty()) return {};
+  return labels_->add(t, labels_u16);
+}
+
 Status ReplayOutputs::commit() {
   for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
     if (!f) continue;
     if (auto s = f->commit(); !s) return s;
   }
-  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get()}) {
+  for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (d) d->keep();
   }
   return {};

@@ -39,6 +39,7 @@ struct ReplayOutputPaths {
   std::optional<std::filesystem::path> disparity_dir;
   std::optional<std::filesystem::path> fused_depth_dir;
   std::optional<std::filesystem::path> trajectory;
+  std::optional<std::filesystem::path> labels_dir;
 };
 
 class ReplayOutputs {
@@ -52,6 +53,8 @@ class ReplayOutputs {
   /// Fused depth in metres (CV_32F); empty: nothing is written, as for the disparity.
   Status add_fused_depth(TimestampNs t, const cv::Mat& depth_m);
   Status add_pose(TimestampNs t, const Eigen::Isometry3d& T_world_cam0);
+  /// Scene labels (CV_16U, sov/scene/labels.h); empty: nothing is written.
+  Status add_labels(TimestampNs t, const cv::Mat& labels_u16);
   Status commit();
 
  private:
@@ -59,6 +62,7 @@ class ReplayOutputs {
   std::unique_ptr<AtomicTextFile> trajectory_;
   std::unique_ptr<FrameImageDir> disparity_;
   std::unique_ptr<FrameImageDir> fused_depth_;
+  std::unique_ptr<FrameImageDir> labels_;
 };
 
 /// uint16 PNG encoding of a depth map (FORMATS.md): millimetres, rounded, 0 where there is none or

@@ -33,6 +33,11 @@ struct DynamicMap {
   cv::Mat dynamic;  ///< CV_8U, 255 = dynamic, 0 = static
   int superpixels = 0;
   int dynamic_superpixels = 0;
+  /// CV_32S superpixel labels 0..superpixels-1 at the input size / superpixel_scale: input pixel
+  /// (u, v) has the label at (v / superpixel_scale, u / superpixel_scale). Segmentation refines
+  /// the ground and the objects over the same superpixels.
+  cv::Mat superpixel_labels;
+  int superpixel_scale = 1;
 };
 
 /// \brief One point of the segmentation set (confident static points and dynamic points).
@@ -41,6 +46,9 @@ struct SegmentationPoint {
   float confidence = 0;   ///< frames tracked
   bool dynamic = false;
   cv::Point2i pixel;  ///< its projection in the current left image
+  /// Its projection in the previous frame's left image (input pixels), (-1, -1) for a point
+  /// created this frame: lets a consumer carry per-point labels from frame to frame.
+  cv::Point2f pixel_prev{-1, -1};
 };
 
 /// \brief The fused model after a frame.

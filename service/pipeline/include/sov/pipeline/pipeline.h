@@ -1,6 +1,6 @@
 #pragma once
 // \brief The outdoor pipeline of the paper (section 3) as a chain of budgeted stages:
-// rectify -> disparity -> egomotion -> dynamics -> fusion (-> segmentation: later).
+// rectify -> disparity -> egomotion -> dynamics -> fusion -> segmentation.
 // One Pipeline processes one frame at a time; the same object serves the daemon and replay.
 
 #include <memory>
@@ -15,6 +15,7 @@
 #include "sov/pipeline/rectify_stage.h"
 #include "sov/recording/calibration.h"
 #include "sov/scene/scene_frame.h"
+#include "sov/segmentation/segmentation_stage.h"
 #include "sov/stage/frames.h"
 #include "sov/stage/stage.h"
 
@@ -29,9 +30,11 @@ struct PipelineConfig {
   double egomotion_budget_ms = 12.0;
   double dynamics_budget_ms = 9.0;
   double fusion_budget_ms = 9.0;
+  double segmentation_budget_ms = 10.0;
   DisparityConfig disparity;
   egomotion::EgomotionConfig egomotion;
   fusion::FusionConfig fusion;
+  segmentation::SegmentationConfig segmentation;
 };
 
 /// \brief What one frame produced.
@@ -45,7 +48,9 @@ struct PipelineOutput {
   cv::Mat fused_depth_m;  ///< CV_32F, the confident fused model in this frame; empty when not run
   std::vector<fusion::SegmentationPoint> points;  ///< the segmentation set (confident + dynamic)
   std::size_t model_points = 0;                   ///< points in the fused model after this frame
-  std::optional<Error> error;                     ///< the first stage failure of this frame, if any
+  /// CV_16U scene labels (sov/scene/labels.h) at input size; empty when segmentation did not run.
+  cv::Mat labels;
+  std::optional<Error> error;  ///< the first stage failure of this frame, if any
 };
 
 class Pipeline {
@@ -67,6 +72,7 @@ class Pipeline {
   std::unique_ptr<DisparityStage> disparity_;
   std::unique_ptr<egomotion::EgomotionStage> egomotion_;
   fusion::FusionStages fusion_;
+  std::unique_ptr<segmentation::SegmentationStage> segmentation_;
   Eigen::Isometry3d T_world_cam0_ = Eigen::Isometry3d::Identity();
 };
 

@@ -21,6 +21,8 @@ struct ReplayOptions {
   std::optional<std::filesystem::path> disparity_dir;
   std::optional<std::filesystem::path> fused_depth_dir;
   std::optional<std::filesystem::path> trajectory;
+  /// One uint16 PNG a frame of the scene labels (sov/scene/labels.h): 65535 ground, object ids.
+  std::optional<std::filesystem::path> labels_dir;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };

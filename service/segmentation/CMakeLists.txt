@@ -1,0 +1,8 @@
+# Scene segmentation (the paper's section 3.3): ground (gravity-aligned V-disparity, tracked, grown
+# over superpixels), negative obstacles, U-disparity obstacles with classes and stable ids, and the
+# best free direction.
+sov_add_component(sov_segmentation
+  SOURCES src/gravity.cpp src/ground_plane.cpp src/ground_labels.cpp src/negative_obstacles.cpp
+          src/obstacles.cpp src/free_space.cpp src/segmentation_stage.cpp
+  PUBLIC_DEPS sov_fusion sov_stage sov_scene sov_recording sov_common OpenCV::core Eigen3::Eigen
+  PRIVATE_DEPS OpenCV::imgproc)

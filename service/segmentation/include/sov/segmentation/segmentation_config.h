@@ -1,0 +1,114 @@
+#pragma once
+// \brief Parameters of the scene segmentation (the paper's section 3.3; its values are the
+// defaults where it gives them).
+
+namespace sov::segmentation {
+
+/// \brief The volume of interest in the heading frame at the camera's foot point (forward = the
+/// optical axis projected on the ground, up = the ground normal), as the simulator's ground truth.
+struct SceneVolume {
+  float forward_m = 5.0f;     ///< 0..forward_m ahead (10 m is the other common setting)
+  float half_width_m = 2.5f;  ///< |lateral| <= this
+  float down_m = 2.0f;        ///< height above the ground >= -down_m
+  float up_m = 2.2f;          ///< height above the ground <= up_m
+};
+
+struct GroundConfig {
+  /// Points within this of the plane are ground (the paper: 0.15 m).
+  float inlier_m = 0.15f;
+  /// Ground grows over superpixels with at least this share of ground points (the paper: 50 %),
+  /// counting the points that were ground in the previous frame too.
+  float superpixel_vote = 0.5f;
+  /// ... but only to points within this of the plane: the growth catches uneven and sloping ground,
+  /// never the foot of a pole that shares a superpixel with the pavement.
+  float grow_max_m = 0.30f;
+  /// Every this-th pixel in both directions feeds the V-disparity histogram.
+  int histogram_step = 4;
+  /// Bin size of the V-disparity's disparity axis (px at input resolution).
+  float disparity_bin_px = 0.5f;
+  /// Camera heights searched (m).
+  float min_height_m = 0.5f, max_height_m = 2.5f;
+  /// The plane of a frame is accepted when it moved from the prediction (the last plane moved by
+  /// the camera's motion) by at most these; otherwise the prediction is kept.
+  float max_height_change_m = 0.10f;
+  float max_angle_change_deg = 5.0f;
+  /// With the IMU: a plane further than this from level (the gravity direction) is no ground to
+  /// walk on (a 10 deg ramp is steep).
+  float max_gravity_angle_deg = 10.0f;
+  /// Frames the prediction may stand in for a missing or rejected measurement.
+  int max_predicted_frames = 15;
+  /// A fit needs this many pixels within inlier_m of it.
+  int min_inliers = 300;
+  /// Complementary filter of the gravity direction: the accelerometer's weight is dt / this (s).
+  float gravity_time_constant_s = 1.0f;
+};
+
+struct NegativeConfig {
+  /// Ground falling away more than this below the plane is a negative obstacle (the paper: 0.20 m).
+  float below_m = 0.20f;
+  /// Bird's-eye grid cell (m) of the candidate map on the ground plane.
+  float cell_m = 0.10f;
+  /// A candidate cell needs this many pixels (of the subsampled grid) below the plane.
+  int min_cell_pixels = 2;
+  /// A candidate region needs this many cells.
+  int min_region_cells = 3;
+  /// Frames a candidate must be tracked before it is reported.
+  int confirm_frames = 3;
+  /// Frames a reported negative obstacle may go unseen before it is dropped.
+  int max_missed_frames = 3;
+  /// Candidates of two frames are the same when their ground-plane boxes, moved by the camera's
+  /// motion, are nearer than this (m).
+  float match_distance_m = 0.4f;
+  int pixel_step = 4;  ///< every this-th pixel in both directions
+};
+
+struct ObstacleConfig {
+  /// U-disparity: image columns per bin, and disparity bin size (px at input resolution).
+  int columns_per_bin = 4;
+  float disparity_bin_px = 1.0f;
+  /// A U-disparity cell with fewer points is empty.
+  int min_cell_points = 2;
+  /// Morphology on the occupancy (square kernel sizes, cells).
+  int dilate = 3, erode = 3;
+  /// Regions are merged when their 3-D boxes are nearer than merge_gap_m + merge_gap_per_m * z in
+  /// every direction (the paper's deliberate under-segmentation: a far cluster is one obstacle).
+  float merge_gap_m = 0.10f;
+  float merge_gap_per_m = 0.06f;
+  /// An object needs this many points.
+  int min_points = 40;
+  /// Lower edge above the ground at which a white cane passes under an object.
+  float head_height_lower_m = 0.9f;
+  /// A wall: its best-fit plane within this of vertical, at least this wide and this tall.
+  float wall_max_tilt_deg = 20.0f;
+  float wall_min_width_m = 1.5f;
+  float wall_min_height_m = 1.0f;
+  /// Dynamic when at least this share of the object's points are dynamic.
+  float dynamic_share = 0.3f;
+  /// An object keeps the previous id most of its points had when at least this share had one.
+  float id_vote = 0.3f;
+};
+
+struct FreeSpaceConfig {
+  float min_width_m = 0.9f;  ///< a standard door opening (the paper)
+  float max_azimuth_deg = 40.0f;
+  float azimuth_step_deg = 1.0f;
+  float max_width_m = 5.0f;
+  /// Among corridors at most this shallower than the deepest, the one nearest the heading wins.
+  float depth_tolerance_m = 0.25f;
+  /// A blocker is anything this high above the ground or more (up to the VOI's top).
+  float min_blocker_height_m = 0.15f;
+};
+
+struct SegmentationConfig {
+  SceneVolume voi;
+  GroundConfig ground;
+  NegativeConfig negative;
+  ObstacleConfig obstacles;
+  FreeSpaceConfig free_space;
+  /// Until the fused model has confident points (the first frames, or after a model reset), the
+  /// current frame's disparity stands in for the segmentation set, so the wearer is not left
+  /// without obstacles while the model confirms its points.
+  bool cold_start_from_disparity = true;
+};
+
+}  // namespace sov::segmentation

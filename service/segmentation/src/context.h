@@ -1,0 +1,78 @@
+#pragma once
+// The data every part of the segmentation reads in a frame: the geometry, the segmentation set
+// with each point's height above the ground and ground label, the superpixels and the motion.
+// Internal to the component.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "sov/fusion/fusion_stages.h"
+#include "sov/segmentation/segmentation_config.h"
+#include "sov/stage/frames.h"
+
+namespace sov::segmentation {
+
+/// \brief The ground plane of a frame with its heading frame at the camera's foot point.
+struct GroundModel {
+  Eigen::Vector3d up = -Eigen::Vector3d::UnitY();  ///< unit normal, up (towards the camera)
+  double d = 1.6;                                  ///< up . X + d = 0 on the ground: the camera's height (m)
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();  ///< optical axis projected on the ground, unit
+  Eigen::Vector3d right = Eigen::Vector3d::UnitX();    ///< forward x up
+
+  double height(const Eigen::Vector3d& X) const { return up.dot(X) + d; }
+  float height(const Eigen::Vector3f& X) const {
+    return static_cast<float>(up.x()) * X.x() + static_cast<float>(up.y()) * X.y() +
+           static_cast<float>(up.z()) * X.z() + static_cast<float>(d);
+  }
+  /// Builds forward and right from up.
+  void complete_frame();
+  /// In the VOI (forward, lateral, height relative to the foot point)?
+  bool in_volume(const Eigen::Vector3f& X, const SceneVolume& voi) const;
+};
+
+/// \brief The segmentation set of a frame, as arrays, with what the ground step found.
+struct FrameContext {
+  pipeline::RectifiedGeometry geometry;  ///< of the input (full) resolution
+  const cv::Mat* disparity = nullptr;    ///< CV_32F px at input size, <= 0 none
+  /// The points: camera frame, pixel and pixel_prev at input size, confidence, dynamic flag.
+  /// pixel_prev (where the point was in the previous frame) is how labels travel with the 3-D
+  /// points from frame to frame.
+  const std::vector<fusion::SegmentationPoint>* points = nullptr;
+  std::optional<GroundModel> ground;
+  std::vector<float> height;            ///< per point: height above the ground (m); 0 without ground
+  std::vector<std::uint8_t> is_ground;  ///< per point: 1 ground
+  std::vector<std::uint8_t> in_voi;     ///< per point: 1 inside the VOI (all 1 without ground)
+  /// CV_32S superpixel labels at input size / superpixel_scale (empty: no superpixels).
+  cv::Mat superpixels;
+  int superpixel_scale = 1;
+  int superpixel_count = 0;
+  /// X_curr = T_curr_prev * X_prev; identity with confidence 0 when unknown.
+  Eigen::Isometry3d T_curr_prev = Eigen::Isometry3d::Identity();
+  double motion_confidence = 0;
+  /// The previous frame's labels (CV_16U, input size, sov/scene/labels.h), empty on the first frame.
+  const cv::Mat* previous_labels = nullptr;
+
+  int superpixel_of(const cv::Point2i& px) const {
+    return superpixels.at<int>(std::min(px.y / superpixel_scale, superpixels.rows - 1),
+                               std::min(px.x / superpixel_scale, superpixels.cols - 1));
+  }
+};
+
+/// \brief Object identifiers, unique over the stage's life (1..65534, then they wrap).
+class IdAllocator {
+ public:
+  int next() {
+    const int id = next_;
+    next_ = next_ >= 65534 ? 1 : next_ + 1;
+    return id;
+  }
+
+ private:
+  int next_ = 1;
+};
+
+}  // namespace sov::segmentation

@@ -1,0 +1,85 @@
+#include "ground_labels.h"
+
+#include <cmath>
+
+#include "sov/scene/labels.h"
+
+namespace sov::segmentation {
+
+std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundConfig& config,
+                                              const SceneVolume& voi) {
+  const auto& pts = *ctx.points;
+  const std::size_t n = pts.size();
+  ctx.height.assign(n, 0.0f);
+  ctx.is_ground.assign(n, 0);
+  ctx.in_voi.assign(n, 1);
+  if (!ctx.ground) return {};
+  const GroundModel& g = *ctx.ground;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float h = g.height(pts[i].p_cam);
+    ctx.height[i] = h;
+    ctx.is_ground[i] = std::abs(h) < config.inlier_m ? 1 : 0;
+    ctx.in_voi[i] = g.in_volume(pts[i].p_cam, voi) ? 1 : 0;
+  }
+  if (ctx.superpixels.empty() || ctx.superpixel_count <= 0) return {};
+  // The vote: a point is for the ground when it fits the plane now or was ground in the previous
+  // frame (its label at the pixel it had then).
+  std::vector<int> votes(static_cast<std::size_t>(ctx.superpixel_count), 0),
+      counts(static_cast<std::size_t>(ctx.superpixel_count), 0);
+  const cv::Mat* prev = ctx.previous_labels;
+  const bool have_prev = prev != nullptr && !prev->empty();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    ++counts[sp];
+    bool ground = ctx.is_ground[i] != 0;
+    if (!ground && have_prev && pts[i].pixel_prev.x >= 0) {
+      const int u = static_cast<int>(pts[i].pixel_prev.x + 0.5f),
+                v = static_cast<int>(pts[i].pixel_prev.y + 0.5f);
+      if (u < prev->cols && v < prev->rows) ground = prev->at<std::uint16_t>(v, u) == scene::kLabelGround;
+    }
+    if (ground) ++votes[sp];
+  }
+  std::vector<std::uint8_t> ground_sp(static_cast<std::size_t>(ctx.superpixel_count), 0);
+  for (std::size_t k = 0; k < ground_sp.size(); ++k) {
+    ground_sp[k] = counts[k] >= 3 &&
+                   static_cast<float>(votes[k]) >= config.superpixel_vote * static_cast<float>(counts[k]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ctx.is_ground[i] != 0 || std::abs(ctx.height[i]) >= config.grow_max_m) continue;
+    if (ground_sp[static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel))] != 0) ctx.is_ground[i] = 1;
+  }
+  return ground_sp;
+}
+
+void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,
+                  const GroundConfig& config, cv::Mat& labels) {
+  if (!ctx.ground) return;
+  const auto& pts = *ctx.points;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (ctx.is_ground[i] != 0) paint_point(labels, pts[i].pixel, 2, scene::kLabelGround);
+  }
+  if (ground_superpixels.empty() || ctx.disparity == nullptr) return;
+  const GroundModel& g = *ctx.ground;
+  const pipeline::RectifiedGeometry& geo = ctx.geometry;
+  const double fb = geo.f_px * geo.baseline_m, inv_f = 1.0 / geo.f_px;
+  // Height of the pixel's 3-D point: up . r * z + d with z = fb / disparity.
+  for (int v = 0; v < labels.rows; ++v) {
+    const float* drow = ctx.disparity->ptr<float>(v);
+    auto* lrow = labels.ptr<std::uint16_t>(v);
+    const int* srow = ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
+    const double y = (v + 0.5 - geo.cy) * inv_f;
+    const double base = g.up.y() * y + g.up.z();
+    for (int u = 0; u < labels.cols; ++u) {
+      if (lrow[u] != scene::kLabelNone || !(drow[u] > 0)) continue;
+      if (ground_superpixels[static_cast<std::size_t>(
+              srow[std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1)])] == 0) {
+        continue;
+      }
+      const double z = fb / drow[u];
+      const double h = (g.up.x() * (u + 0.5 - geo.cx) * inv_f + base) * z + g.d;
+      if (std::abs(h) < config.grow_max_m) lrow[u] = scene::kLabelGround;
+    }
+  }
+}
+
+}  // namespace sov::segmentation

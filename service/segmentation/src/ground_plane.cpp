@@ -1,0 +1,201 @@
+#include "ground_plane.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace sov::segmentation {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinQ = -2.5;   ///< n . r of the nearest ground rows used (z >= h / 2.5)
+constexpr double kMaxQ = -0.02;  ///< ... and of the farthest (near the horizon the line is noise)
+
+/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1) and its disparity.
+struct Sample {
+  Eigen::Vector3d r;
+  double disparity;
+};
+
+std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step) {
+  std::vector<Sample> out;
+  out.reserve(static_cast<std::size_t>(disparity.rows / step + 1) *
+              static_cast<std::size_t>(disparity.cols / step + 1));
+  const double inv_f = 1.0 / g.f_px;
+  for (int v = step / 2; v < disparity.rows; v += step) {
+    const float* row = disparity.ptr<float>(v);
+    const double y = (v + 0.5 - g.cy) * inv_f;  // pixel centre: FORMATS.md puts the origin at the corner
+    for (int u = step / 2; u < disparity.cols; u += step) {
+      const float d = row[u];
+      if (!(d > 0)) continue;
+      out.push_back({Eigen::Vector3d((u + 0.5 - g.cx) * inv_f, y, 1.0), d});
+    }
+  }
+  return out;
+}
+
+/// The plane m . r = disparity (m = a * up + c * e_z) as a GroundModel; nullopt when degenerate.
+std::optional<GroundModel> model_from_m(const Eigen::Vector3d& m, double fb) {
+  const double norm = m.norm();
+  if (!(norm > 1e-9)) return std::nullopt;
+  GroundModel gm;
+  gm.up = -m / norm;
+  gm.d = fb / norm;
+  gm.complete_frame();
+  return gm;
+}
+
+/// Least squares of m . r_i = d_i over the samples within inlier_m of `plane`; returns the count.
+int refine(const std::vector<Sample>& samples, double fb, double inlier_m, GroundModel* plane) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const Sample& s : samples) {
+    const Eigen::Vector3d X = s.r * (fb / s.disparity);
+    if (std::abs(plane->height(X)) >= inlier_m) continue;
+    A += s.r * s.r.transpose();
+    b += s.r * s.disparity;
+    ++n;
+  }
+  if (n < 3) return n;
+  const Eigen::Vector3d m = A.ldlt().solve(b);
+  if (auto fitted = model_from_m(m, fb)) *plane = *fitted;
+  return n;
+}
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+}  // namespace
+
+void GroundModel::complete_frame() {
+  up.normalize();
+  forward = Eigen::Vector3d::UnitZ() - up.z() * up;
+  if (forward.norm() < 1e-6) forward = -Eigen::Vector3d::UnitY() - up.y() * up;  // looking straight down
+  forward.normalize();
+  right = forward.cross(up);
+}
+
+bool GroundModel::in_volume(const Eigen::Vector3f& X, const SceneVolume& voi) const {
+  const Eigen::Vector3d P = X.cast<double>();
+  const double h = height(P), f = forward.dot(P), l = right.dot(P);
+  return f >= 0 && f <= voi.forward_m && std::abs(l) <= voi.half_width_m && h >= -voi.down_m && h <= voi.up_m;
+}
+
+std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
+                                            const Eigen::Vector3d& up_prior, bool narrow,
+                                            const GroundConfig& config, int* inliers) {
+  if (inliers) *inliers = 0;
+  if (disparity.empty() || disparity.type() != CV_32FC1 || !(g.f_px > 0) || !(g.baseline_m > 0)) {
+    return std::nullopt;
+  }
+  const double fb = g.f_px * g.baseline_m;
+  const Eigen::Vector3d n0 = up_prior.normalized();
+  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step));
+
+  // The V-disparity with gravity-aligned rows: row q = n0 . r (constant along the horizon's
+  // direction), column = disparity. The ground is the line disparity = a * q + c, a = -fb / height,
+  // c = 0 when n0 is the true normal (a pitch error of the prior shows as c != 0).
+  const double dq = config.histogram_step / g.f_px;
+  const int rows = static_cast<int>(std::ceil((kMaxQ - kMinQ) / dq));
+  const double bin = config.disparity_bin_px;
+  const int cols = static_cast<int>(std::ceil(std::min(fb / 0.3, 4.0 * g.f_px) / bin)) + 1;
+  cv::Mat hist = cv::Mat::zeros(rows, cols, CV_32SC1);
+  for (const Sample& s : samples) {
+    const double q = n0.dot(s.r);
+    if (q < kMinQ || q >= kMaxQ) continue;
+    const int qi = static_cast<int>((q - kMinQ) / dq), di = static_cast<int>(s.disparity / bin);
+    if (qi >= 0 && qi < rows && di < cols) ++hist.at<int>(qi, di);
+  }
+  // Vote over lines: every camera height from min to max (a step of ~half a bin at q = -1) and an
+  // intercept range that is narrow when the prior is trusted. A line collects its row's bins +-1.
+  const double c_max = narrow ? 3.0 : 0.35 * fb;  // 0.35 fb: about 20 deg of pitch at 1.6 m
+  const double c_step = narrow ? bin : 4 * bin;
+  double best_score = 0, best_a = 0, best_c = 0;
+  for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + bin * h / fb) {
+    const double a = -fb / h;
+    for (double c = -c_max; c <= c_max + 1e-9; c += c_step) {
+      double score = 0;
+      for (int qi = 0; qi < rows; ++qi) {
+        const double q = kMinQ + (qi + 0.5) * dq;
+        const int di = static_cast<int>((a * q + c) / bin);
+        if (di < 1 || di + 1 >= cols) continue;
+        const int* row = hist.ptr<int>(qi);
+        score += row[di - 1] + row[di] + row[di + 1];
+      }
+      if (score > best_score) best_score = score, best_a = a, best_c = c;
+    }
+  }
+  if (best_score <= 0) return std::nullopt;
+  auto plane = model_from_m(best_a * n0 + best_c * Eigen::Vector3d::UnitZ(), fb);
+  if (!plane) return std::nullopt;
+  // Least squares on the pixels within the inlier distance, twice (the second with the refined
+  // plane's own inliers), then the final count.
+  refine(samples, fb, config.inlier_m * 2, &*plane);
+  refine(samples, fb, config.inlier_m, &*plane);
+  int n = 0;
+  for (const Sample& s : samples) {
+    if (std::abs(plane->height(Eigen::Vector3d(s.r * (fb / s.disparity)))) < config.inlier_m) ++n;
+  }
+  if (inliers) *inliers = n;
+  if (n < config.min_inliers || plane->d < config.min_height_m || plane->d > config.max_height_m) {
+    return std::nullopt;
+  }
+  return plane;
+}
+
+GroundEstimate GroundTracker::update(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
+                                     const std::optional<Eigen::Vector3d>& down_cam,
+                                     const Eigen::Isometry3d& T_curr_prev, double motion_confidence) {
+  // The prediction: the last plane moved into this frame (up' = R up, d' = d - up' . t).
+  std::optional<GroundModel> predicted;
+  if (last_) {
+    GroundModel p = *last_;
+    if (motion_confidence > 0) {
+      p.up = T_curr_prev.linear() * last_->up;
+      p.d = last_->d - p.up.dot(T_curr_prev.translation());
+    }
+    p.complete_frame();
+    predicted = p;
+  }
+  Eigen::Vector3d prior = -Eigen::Vector3d::UnitY();
+  bool narrow = false;
+  if (down_cam) {
+    prior = -*down_cam, narrow = true;
+  } else if (predicted) {
+    prior = predicted->up, narrow = true;
+  }
+  GroundEstimate out;
+  auto measured = fit_ground_plane(disparity, g, prior, narrow, config_, &out.inliers);
+  if (measured && down_cam && angle_deg(measured->up, -*down_cam) > config_.max_gravity_angle_deg) {
+    measured.reset();  // not level enough to be walked on: a ramp of 10 deg is steep
+    out.rejected = true;
+  }
+  const bool tracking = predicted && predicted_frames_ < config_.max_predicted_frames;
+  if (measured && tracking &&
+      (std::abs(measured->d - predicted->d) > config_.max_height_change_m ||
+       angle_deg(measured->up, predicted->up) > config_.max_angle_change_deg)) {
+    measured.reset();
+    out.rejected = true;
+  }
+  if (measured) {
+    last_ = measured;
+    predicted_frames_ = 0;
+    out.plane = measured;
+    out.source = GroundSource::kMeasured;
+  } else if (tracking) {
+    last_ = predicted;
+    ++predicted_frames_;
+    out.plane = predicted;
+    out.source = GroundSource::kPredicted;
+  } else {
+    last_.reset();
+    predicted_frames_ = 0;
+  }
+  return out;
+}
+
+}  // namespace sov::segmentation

@@ -1,0 +1,160 @@
+#include "sov/segmentation/segmentation_stage.h"
+
+#include <utility>
+
+#include "free_space.h"
+#include "ground_labels.h"
+#include "ground_plane.h"
+#include "negative_obstacles.h"
+#include "obstacles.h"
+#include "sov/scene/labels.h"
+#include "sov/segmentation/gravity.h"
+
+namespace sov::segmentation {
+namespace {
+
+/// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
+/// with a disparity, as the fused model would hold it at half resolution.
+void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
+                           std::vector<fusion::SegmentationPoint>& out) {
+  out.clear();
+  const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
+  for (int v = 0; v + 1 < disparity.rows; v += 2) {
+    const float* row = disparity.ptr<float>(v);
+    for (int u = 0; u + 1 < disparity.cols; u += 2) {
+      const float d = row[u];
+      if (!(d > 0)) continue;
+      const double z = fb / d;
+      if (z < 0.3) continue;
+      fusion::SegmentationPoint p;
+      p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
+                                static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
+      p.confidence = 1;
+      p.pixel = {u + 1, v + 1};
+      out.push_back(p);
+    }
+  }
+}
+
+scene::GroundPlane to_scene(const GroundModel& g) {
+  scene::GroundPlane out;
+  for (int k = 0; k < 3; ++k) out.normal[k] = g.up[k];
+  out.d = g.d;
+  out.camera_height_m = g.d;
+  return out;
+}
+
+}  // namespace
+
+struct SegmentationStage::Impl {
+  Impl(const SegmentationConfig& c, const std::optional<cv::Matx44d>& T)
+      : config(c),
+        gravity(c.ground.gravity_time_constant_s),
+        ground(c.ground),
+        negatives(c.negative, c.voi),
+        obstacles(c.obstacles, c.voi) {
+    if (T) {
+      Eigen::Matrix3d R;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) R(r, k) = (*T)(r, k);
+      R_imu_cam0 = R;
+    }
+  }
+
+  SegmentationConfig config;
+  std::optional<Eigen::Matrix3d> R_imu_cam0;  ///< v_imu = R * v_cam0
+  GravityEstimator gravity;
+  GroundTracker ground;
+  NegativeDetector negatives;
+  ObstacleSegmenter obstacles;
+  IdAllocator ids;
+  std::vector<fusion::SegmentationPoint> cold_points;
+  cv::Mat previous_labels;
+};
+
+SegmentationStage::SegmentationStage(const SegmentationConfig& config,
+                                     const std::optional<cv::Matx44d>& T_imu_cam0, double budget_ms)
+    : Stage("segmentation", budget_ms), impl_(std::make_unique<Impl>(config, T_imu_cam0)) {}
+
+SegmentationStage::~SegmentationStage() = default;
+
+Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in) {
+  Impl& m = *impl_;
+  if (in.disparity == nullptr || in.disparity->disparity.empty() ||
+      in.disparity->disparity.type() != CV_32FC1) {
+    return make_error(ErrorCode::kInvalidInput, "segmentation: needs a CV_32FC1 disparity map");
+  }
+  const pipeline::DisparityFrame& disp = *in.disparity;
+  const pipeline::RectifiedGeometry& geo = disp.geometry;
+  if (!(geo.f_px > 0) || !(geo.baseline_m > 0) || geo.size != disp.disparity.size()) {
+    return make_error(ErrorCode::kInvalidInput, "segmentation: the disparity's geometry does not match it");
+  }
+  SegmentationFrame out;
+  out.t = disp.t;
+  out.index = disp.index;
+
+  // Gravity in the camera frame: a direction, so only the rotation of T_imu_cam0 applies.
+  std::optional<Eigen::Vector3d> down_cam;
+  if (in.imu != nullptr && m.R_imu_cam0) {
+    for (const recording::ImuSample& s : *in.imu) m.gravity.add(s);
+    if (auto d = m.gravity.down_imu()) down_cam = m.R_imu_cam0->transpose() * *d;
+  }
+
+  FrameContext ctx;
+  ctx.geometry = geo;
+  ctx.disparity = &disp.disparity;
+  if (in.motion != nullptr) {
+    ctx.T_curr_prev = in.motion->T_curr_prev;
+    ctx.motion_confidence = in.motion->confidence;
+  }
+  const GroundEstimate ge =
+      m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
+  ctx.ground = ge.plane;
+  out.ground_measured = ge.source == GroundSource::kMeasured;
+  if (ge.plane) out.ground = to_scene(*ge.plane);
+
+  const bool fused_has_points = in.fused != nullptr && !in.fused->points.empty();
+  if (fused_has_points || !m.config.cold_start_from_disparity) {
+    static const std::vector<fusion::SegmentationPoint> kNone;
+    ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
+  } else {
+    points_from_disparity(disp.disparity, geo, m.cold_points);
+    ctx.points = &m.cold_points;
+    out.used_cold_start = true;
+  }
+  if (in.dynamics != nullptr && !in.dynamics->superpixel_labels.empty()) {
+    ctx.superpixels = in.dynamics->superpixel_labels;
+    ctx.superpixel_scale = std::max(1, in.dynamics->superpixel_scale);
+    ctx.superpixel_count = in.dynamics->superpixels;
+  }
+  if (!m.previous_labels.empty() && m.previous_labels.size() == geo.size)
+    ctx.previous_labels = &m.previous_labels;
+
+  const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
+  NegativeResult neg = m.negatives.process(ctx, m.ids);
+  ObstacleResult obs = m.obstacles.process(ctx, m.ids);
+  out.free_space = find_free_space(ctx, obs.point_object, neg, m.config.free_space, m.config.voi);
+
+  // The label image: ground, then the negative obstacles over it, then the obstacles' points.
+  out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
+  paint_ground(ctx, ground_sp, m.config.ground, out.labels);
+  for (const auto& [px, id] : neg.pixels) {
+    if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
+      out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
+    }
+  }
+  const auto& pts = *ctx.points;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i < obs.point_object.size() && obs.point_object[i] > 0) {
+      paint_point(out.labels, pts[i].pixel, 2, static_cast<std::uint16_t>(obs.point_object[i]));
+    }
+  }
+  out.objects = std::move(obs.objects);
+  out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
+  out.points = pts.size();
+  for (std::uint8_t gnd : ctx.is_ground) out.ground_points += gnd;
+  m.previous_labels = out.labels;
+  return out;
+}
+
+}  // namespace sov::segmentation
