@@ -1,9 +1,239 @@
 #include "negative_obstacles.h"
 
-namespace sov::segmentation {
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
-NegativeResult NegativeDetector::process(const FrameContext& /*ctx*/, IdAllocator& /*ids*/) {
-  return {};  // TODO(negatives helper)
+#include <opencv2/imgproc.hpp>
+
+namespace sov::segmentation {
+namespace {
+
+/// One sample of the disparity grid under the plane.
+struct Sample {
+  cv::Point2i px;
+  Eigen::Vector3f crossing;  ///< P', on the ground plane
+  float forward = 0, lateral = 0;
+  int cell = 0;
+};
+
+/// The camera-frame point on the ground at (forward, lateral) of the heading frame.
+Eigen::Vector3f on_ground(const GroundModel& g, float forward, float lateral) {
+  return (forward * g.forward + lateral * g.right - g.d * g.up).cast<float>();
+}
+
+GroundBox box_of(const GroundModel& g, const Eigen::Vector3f (&corners)[4]) {
+  GroundBox b{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest(),
+              std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
+  for (const Eigen::Vector3f& c : corners) {
+    const Eigen::Vector3d X = c.cast<double>();
+    const auto f = static_cast<float>(g.forward.dot(X)), l = static_cast<float>(g.right.dot(X));
+    b.f0 = std::min(b.f0, f), b.f1 = std::max(b.f1, f), b.l0 = std::min(b.l0, l), b.l1 = std::max(b.l1, l);
+  }
+  return b;
+}
+
+void merge_into(NegativeCandidate& a, NegativeCandidate&& b) {
+  a.box = {std::min(a.box.f0, b.box.f0), std::max(a.box.f1, b.box.f1), std::min(a.box.l0, b.box.l0),
+           std::max(a.box.l1, b.box.l1)};
+  a.lo = a.lo.cwiseMin(b.lo), a.hi = a.hi.cwiseMax(b.hi);
+  a.nearest_m = std::min(a.nearest_m, b.nearest_m);
+  a.u0 = std::min(a.u0, b.u0), a.v0 = std::min(a.v0, b.v0), a.u1 = std::max(a.u1, b.u1),
+  a.v1 = std::max(a.v1, b.v1);
+  a.pixels.insert(a.pixels.end(), b.pixels.begin(), b.pixels.end());
+  a.pts.insert(a.pts.end(), b.pts.begin(), b.pts.end());
+}
+
+scene::SceneObject to_object(const NegativeCandidate& c, int id) {
+  scene::SceneObject o;
+  o.id = id;
+  o.object_class = scene::ObjectClass::kNegative;
+  o.bbox[0] = c.u0, o.bbox[1] = c.v0, o.bbox[2] = c.u1, o.bbox[3] = c.v1;
+  const Eigen::Vector3f center = (c.lo + c.hi) / 2, size = c.hi - c.lo;
+  for (int k = 0; k < 3; ++k) o.center[k] = center[k], o.size[k] = size[k];
+  o.distance_m = c.nearest_m;
+  o.azimuth_deg = scene::azimuth_deg_of(center.x(), center.z());
+  return o;
+}
+
+}  // namespace
+
+float GroundBox::gap(const GroundBox& o) const {
+  const float gf = std::max({0.0f, o.f0 - f1, f0 - o.f1}), gl = std::max({0.0f, o.l0 - l1, l0 - o.l1});
+  return std::max(gf, gl);
+}
+
+std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity,
+                                                        const pipeline::RectifiedGeometry& g,
+                                                        const GroundModel& ground,
+                                                        const NegativeConfig& config,
+                                                        const SceneVolume& voi) {
+  std::vector<NegativeCandidate> out;
+  if (disparity.empty() || disparity.type() != CV_32FC1 || !(g.f_px > 0) || !(g.baseline_m > 0) ||
+      !(ground.d > 0) || !(config.cell_m > 0)) {
+    return out;
+  }
+  const int step = std::max(1, config.pixel_step);
+  const int nf = std::max(1, static_cast<int>(std::ceil(voi.forward_m / config.cell_m)));
+  const int nl = std::max(1, static_cast<int>(std::ceil(2 * voi.half_width_m / config.cell_m)));
+  const float fb = static_cast<float>(g.f_px * g.baseline_m), inv_f = static_cast<float>(1.0 / g.f_px);
+  const Eigen::Vector3f up = ground.up.cast<float>(), fwd = ground.forward.cast<float>(),
+                        right = ground.right.cast<float>();
+  const auto cam_h = static_cast<float>(ground.d);
+
+  // Samples under the plane by more than extent_below_m whose crossing lies in the VOI; the grid
+  // counts the deep ones (more than below_m under).
+  std::vector<Sample> samples;
+  cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1);
+  for (int v = 0; v < disparity.rows; v += step) {
+    const float* row = disparity.ptr<float>(v);
+    const float y = (static_cast<float>(v) + 0.5f - static_cast<float>(g.cy)) * inv_f;
+    for (int u = 0; u < disparity.cols; u += step) {
+      const float disp = row[u];
+      if (!(disp > 0) || static_cast<float>(u) - disp < config.min_match_column_px) continue;
+      const float z = fb / disp;
+      if (z < 0.3f) continue;
+      const Eigen::Vector3f X((static_cast<float>(u) + 0.5f - static_cast<float>(g.cx)) * inv_f * z, y * z,
+                              z);
+      const float h = up.dot(X) + cam_h;
+      if (h >= -config.extent_below_m) continue;
+      const Eigen::Vector3f P = X * (cam_h / (cam_h - h));
+      const float f = fwd.dot(P), l = right.dot(P);
+      if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) continue;
+      const int cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
+      const int cl = std::min(nl - 1, static_cast<int>((l + voi.half_width_m) / config.cell_m));
+      samples.push_back({{u, v}, P, f, l, cf * nl + cl});
+      if (h < -config.below_m) ++counts.at<int>(cf, cl);
+    }
+  }
+  if (samples.empty()) return out;
+
+  cv::Mat occupied = counts >= std::max(1, config.min_cell_pixels);
+  cv::Mat regions, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(occupied, regions, stats, centroids, 8, CV_32S);
+  std::vector<int> keep(n, -1);  // region -> candidate index
+  for (int r = 1; r < n; ++r) {
+    if (stats.at<int>(r, cv::CC_STAT_AREA) < config.min_region_cells) continue;
+    keep[r] = static_cast<int>(out.size());
+    NegativeCandidate c;
+    c.box = {std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest(),
+             std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
+    c.lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    c.hi = -c.lo;
+    c.nearest_m = std::numeric_limits<float>::max();
+    c.u0 = c.v0 = std::numeric_limits<int>::max();
+    c.u1 = c.v1 = -1;
+    out.push_back(std::move(c));
+  }
+  if (out.empty()) return out;
+
+  // Each sample joins the region of its cell or of a neighbouring cell: the deep samples make
+  // the regions, the shallower ones beside them extend the hazard's image box to its rim.
+  const int* lab = regions.ptr<int>(0);
+  for (const Sample& s : samples) {
+    const int cf = s.cell / nl, cl = s.cell % nl;
+    int r = lab[s.cell];
+    for (int df = -1; df <= 1 && r == 0; ++df) {
+      for (int dl = -1; dl <= 1 && r == 0; ++dl) {
+        const int f = cf + df, l = cl + dl;
+        if (f >= 0 && f < nf && l >= 0 && l < nl) r = lab[f * nl + l];
+      }
+    }
+    if (r == 0 || keep[r] < 0) continue;
+    NegativeCandidate& c = out[keep[r]];
+    c.box = {std::min(c.box.f0, s.forward), std::max(c.box.f1, s.forward), std::min(c.box.l0, s.lateral),
+             std::max(c.box.l1, s.lateral)};
+    c.lo = c.lo.cwiseMin(s.crossing), c.hi = c.hi.cwiseMax(s.crossing);
+    c.nearest_m = std::min(c.nearest_m, s.crossing.norm());
+    c.u0 = std::min(c.u0, s.px.x), c.v0 = std::min(c.v0, s.px.y);
+    c.u1 = std::max(c.u1, std::min(disparity.cols, s.px.x + step));
+    c.v1 = std::max(c.v1, std::min(disparity.rows, s.px.y + step));
+    c.pixels.push_back(s.px);
+    c.pts.push_back(s.crossing);
+  }
+  return out;
+}
+
+void NegativeDetector::predict(const FrameContext& ctx) {
+  const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
+  for (Track& t : tracks_) {
+    for (Eigen::Vector3f& c : t.corners) c = T * c;
+  }
+}
+
+NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& ids) {
+  NegativeResult out;
+  predict(ctx);
+  std::vector<NegativeCandidate> candidates;
+  if (ctx.ground && ctx.disparity != nullptr) {
+    candidates = find_negative_candidates(*ctx.disparity, ctx.geometry, *ctx.ground, config_, voi_);
+  }
+
+  // Each candidate joins the track whose moved box is nearest (within match_distance_m); the
+  // candidates that join one track are one hazard seen in pieces.
+  std::vector<int> track_of(candidates.size(), -1);
+  if (ctx.ground) {
+    std::vector<GroundBox> boxes;
+    for (const Track& t : tracks_) boxes.push_back(box_of(*ctx.ground, t.corners));
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      float best = config_.match_distance_m;
+      for (std::size_t t = 0; t < tracks_.size(); ++t) {
+        const float gap = candidates[c].box.gap(boxes[t]);
+        if (gap < best) best = gap, track_of[c] = static_cast<int>(t);
+      }
+    }
+  }
+  std::vector<int> seen(tracks_.size(), -1);  // track -> merged candidate
+  std::vector<NegativeCandidate> merged;
+  std::vector<Track> fresh;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const int t = track_of[c];
+    if (t < 0) {
+      fresh.emplace_back();
+      seen.push_back(static_cast<int>(merged.size()));
+      merged.push_back(std::move(candidates[c]));
+    } else if (seen[t] < 0) {
+      seen[t] = static_cast<int>(merged.size());
+      merged.push_back(std::move(candidates[c]));
+    } else {
+      merge_into(merged[seen[t]], std::move(candidates[c]));
+    }
+  }
+  tracks_.insert(tracks_.end(), fresh.begin(), fresh.end());
+
+  std::vector<Track> kept;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    Track track = tracks_[t];
+    if (seen[t] < 0) {
+      // Confirmed hazards survive a few frames unseen (passing out of view for a moment, a frame of
+      // poor disparity), unconfirmed candidates a short gap.
+      ++track.missed;
+      if (track.missed <= (track.id != 0 ? config_.max_missed_frames : config_.max_confirm_gap_frames)) {
+        kept.push_back(track);
+      }
+      continue;
+    }
+    const NegativeCandidate& c = merged[seen[t]];
+    ++track.hits;
+    track.missed = 0;
+    const GroundModel& g = *ctx.ground;
+    track.corners[0] = on_ground(g, c.box.f0, c.box.l0), track.corners[1] = on_ground(g, c.box.f0, c.box.l1);
+    track.corners[2] = on_ground(g, c.box.f1, c.box.l1), track.corners[3] = on_ground(g, c.box.f1, c.box.l0);
+    if (track.id == 0 && track.hits >= config_.confirm_frames) track.id = ids.next();
+    if (track.id != 0) {
+      out.objects.push_back(to_object(c, track.id));
+      out.blockers.insert(out.blockers.end(), c.pts.begin(), c.pts.end());
+      const int step = std::max(1, config_.pixel_step);
+      for (const cv::Point2i& px : c.pixels) {
+        for (int dv = 0; dv < step; ++dv) {
+          for (int du = 0; du < step; ++du) out.pixels.push_back({{px.x + du, px.y + dv}, track.id});
+        }
+      }
+    }
+    kept.push_back(track);
+  }
+  tracks_ = std::move(kept);
+  return out;
 }
 
 }  // namespace sov::segmentation

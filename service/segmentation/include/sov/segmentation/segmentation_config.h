@@ -52,14 +52,25 @@ struct NegativeConfig {
   int min_cell_pixels = 2;
   /// A candidate region needs this many cells.
   int min_region_cells = 3;
-  /// Frames a candidate must be tracked before it is reported.
+  /// Frames a candidate must be seen in before it is reported ...
   int confirm_frames = 3;
+  /// ... with gaps of at most this many frames between them: a hole seen at the edge of the image
+  /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
+  /// not come back at the same place.
+  int max_confirm_gap_frames = 1;
   /// Frames a reported negative obstacle may go unseen before it is dropped.
   int max_missed_frames = 3;
   /// Candidates of two frames are the same when their ground-plane boxes, moved by the camera's
   /// motion, are nearer than this (m).
   float match_distance_m = 0.4f;
   int pixel_step = 4;  ///< every this-th pixel in both directions
+  /// A confirmed hazard's image box and label pixels also take the pixels of its cells (and their
+  /// neighbours) that are more than this below the plane: the upper part of a pit's walls.
+  float extent_below_m = 0.05f;
+  /// A pixel counts only when its match in the right image (u - disparity) is at least this far
+  /// inside it: nearer the border the match is made against the padded border (a guess), and the
+  /// bottom-left corner of the ground then falls away by 0.2-0.4 m in a few frames of a walk.
+  float min_match_column_px = 16.0f;
 };
 
 struct ObstacleConfig {
@@ -97,6 +108,16 @@ struct FreeSpaceConfig {
   float depth_tolerance_m = 0.25f;
   /// A blocker is anything this high above the ground or more (up to the VOI's top).
   float min_blocker_height_m = 0.15f;
+  /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
+  float theta_bin_deg = 1.0f;
+  float range_bin_m = 0.10f;
+  /// A map cell blocks when the obstacle surface its points stand for is at least this (m^2): each
+  /// point weighs its footprint (z * model_pixel_px / f)^2, so the threshold means the same at any
+  /// range (a lone stereo outlier far away weighs as little as one near).
+  float min_cell_area_m2 = 0.004f;
+  /// Input pixels a point of the segmentation set stands for along each axis (the fused model
+  /// holds one point per 2x2 block).
+  float model_pixel_px = 2.0f;
 };
 
 struct SegmentationConfig {

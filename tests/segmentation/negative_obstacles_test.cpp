@@ -1,0 +1,243 @@
+// Negative obstacles on synthetic disparity maps: a camera 1.6 m above flat ground, pitched down,
+// with pits (boxes cut into the ground, their floor and walls rendered) in front of it.
+#include "negative_obstacles.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace sov::segmentation {
+namespace {
+
+constexpr double kHeight = 1.6, kPitchRad = 12.0 * 3.14159265358979 / 180.0;
+
+/// A pit in the heading frame: forward f0..f1, lateral l0..l1 (m), depth (m).
+struct Pit {
+  double f0, f1, l0, l1, depth;
+};
+
+/// The camera's axes in the heading frame (forward, lateral = right, up) and the plane it sees.
+struct Rig {
+  Eigen::Vector3d x{0, 1, 0};
+  Eigen::Vector3d y{-std::sin(kPitchRad), 0, -std::cos(kPitchRad)};
+  Eigen::Vector3d z{std::cos(kPitchRad), 0, -std::sin(kPitchRad)};
+  pipeline::RectifiedGeometry geometry{700, 640, 360, 0.15, {1280, 720}};
+
+  GroundModel ground() const {
+    GroundModel g;
+    g.up = Eigen::Vector3d(x.z(), y.z(), z.z());  // the heading frame's up in camera axes
+    g.d = kHeight;
+    g.complete_frame();
+    return g;
+  }
+  /// The disparity of the scene seen from `forward_m` along the heading: a height field (the
+  /// ground, lowered inside the pits to the deepest pit holding the point) marched along each ray
+  /// from where it crosses the ground, so pits inside pits are stairs.
+  cv::Mat render(const std::vector<Pit>& pits, double forward_m) const {
+    cv::Mat disp(geometry.size, CV_32FC1, cv::Scalar(0));
+    const Eigen::Vector3d C(forward_m, 0, kHeight);
+    auto floor_at = [&](const Eigen::Vector3d& P) {
+      double h = 0;
+      for (const Pit& p : pits) {
+        if (P.x() >= p.f0 && P.x() <= p.f1 && P.y() >= p.l0 && P.y() <= p.l1) h = std::min(h, -p.depth);
+      }
+      return h;
+    };
+    for (int v = 0; v < disp.rows; ++v) {
+      for (int u = 0; u < disp.cols; ++u) {
+        const Eigen::Vector3d D =
+            (u + 0.5 - geometry.cx) / geometry.f_px * x + (v + 0.5 - geometry.cy) / geometry.f_px * y + z;
+        if (D.z() >= -1e-6) continue;  // sky
+        double t = C.z() / -D.z();     // z along the optical axis, D having 1 along it
+        auto above = [&](double s) { return (C + s * D).z() > floor_at(C + s * D); };
+        if (floor_at(C + t * D) < 0) {
+          constexpr double kDt = 0.04;  // then bisected to 1.25 mm
+          while (t < 60 && above(t)) t += kDt;
+          double lo = t - kDt;
+          for (int k = 0; k < 5; ++k) {
+            const double mid = (lo + t) / 2;
+            (above(mid) ? lo : t) = mid;
+          }
+        }
+        disp.at<float>(v, u) = static_cast<float>(geometry.f_px * geometry.baseline_m / t);
+      }
+    }
+    return disp;
+  }
+  /// T_curr_prev of a step of `s` metres along the heading.
+  Eigen::Isometry3d step(double s) const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = -s * Eigen::Vector3d(x.x(), y.x(), z.x());
+    return T;
+  }
+};
+
+/// Runs the detector over frames walking `step_m` a frame; returns each frame's result.
+std::vector<NegativeResult> run(const std::vector<Pit>& pits, int frames, double step_m,
+                                const NegativeConfig& config = {}) {
+  const Rig rig;
+  NegativeDetector detector(config, SceneVolume{});
+  IdAllocator ids;
+  std::vector<NegativeResult> out;
+  for (int k = 0; k < frames; ++k) {
+    const cv::Mat disp = rig.render(pits, k * step_m);
+    FrameContext ctx;
+    ctx.geometry = rig.geometry;
+    ctx.disparity = &disp;
+    ctx.ground = rig.ground();
+    if (k > 0) ctx.T_curr_prev = rig.step(step_m), ctx.motion_confidence = 1;
+    out.push_back(detector.process(ctx, ids));
+  }
+  return out;
+}
+
+/// Forward and lateral of a camera-frame point in the heading frame.
+Eigen::Vector2d on_ground(const Eigen::Vector3f& X) {
+  const GroundModel g = Rig().ground();
+  return {g.forward.dot(X.cast<double>()), g.right.dot(X.cast<double>())};
+}
+
+TEST(NegativeObstacles, FlatGroundHasNone) {
+  const Rig rig;
+  const cv::Mat disp = rig.render({}, 0);
+  EXPECT_TRUE(find_negative_candidates(disp, rig.geometry, rig.ground(), {}, {}).empty());
+  for (const NegativeResult& r : run({}, 5, 0.1)) EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(NegativeObstacles, DeepHoleIsConfirmedAfterThreeFramesWithItsNearEdge) {
+  const Pit hole{3.0, 3.6, -0.3, 0.3, 0.5};
+  const std::vector<NegativeResult> frames = run({hole}, 6, 0.0);
+  EXPECT_TRUE(frames[0].objects.empty());
+  EXPECT_TRUE(frames[1].objects.empty());
+  ASSERT_EQ(frames[2].objects.size(), 1u);
+  const scene::SceneObject& o = frames[2].objects[0];
+  EXPECT_EQ(o.object_class, scene::ObjectClass::kNegative);
+  EXPECT_GT(o.id, 0);
+  // The nearest crossing is the hole's near edge: 3.0 m ahead on the ground, 1.6 m below.
+  EXPECT_NEAR(o.distance_m, std::hypot(3.0, kHeight), 0.1);
+  EXPECT_NEAR(o.azimuth_deg, 0.0, 2.0);
+  EXPECT_NEAR(o.size[0], 0.6, 0.1);  // width across
+  // Every crossing point lies over the opening (one grid cell of slack).
+  ASSERT_FALSE(frames[2].blockers.empty());
+  for (const Eigen::Vector3f& b : frames[2].blockers) {
+    const Eigen::Vector2d fl = on_ground(b);
+    EXPECT_GT(fl.x(), 3.0 - 0.1);
+    EXPECT_LT(fl.x(), 3.6 + 0.1);
+    EXPECT_LT(std::abs(fl.y()), 0.3 + 0.1);
+  }
+  // The image box holds the hole's projection and the label pixels carry the id.
+  EXPECT_LT(o.bbox[0], 640);
+  EXPECT_GT(o.bbox[2], 640);
+  ASSERT_FALSE(frames[2].pixels.empty());
+  for (const auto& [px, id] : frames[2].pixels) {
+    EXPECT_EQ(id, o.id);
+    EXPECT_GE(px.x, o.bbox[0]);
+    EXPECT_LT(px.x, o.bbox[2]);
+    EXPECT_GE(px.y, o.bbox[1]);
+    EXPECT_LT(px.y, o.bbox[3]);
+  }
+  for (int k = 3; k < 6; ++k) {
+    ASSERT_EQ(frames[k].objects.size(), 1u);
+    EXPECT_EQ(frames[k].objects[0].id, o.id);
+  }
+}
+
+TEST(NegativeObstacles, ShallowPitIsNone) {
+  for (const NegativeResult& r : run({{3.0, 3.6, -0.3, 0.3, 0.12}}, 5, 0.1)) EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(NegativeObstacles, PlatformEdgeAcrossThePathIsFoundAtItsEdge) {
+  const std::vector<NegativeResult> frames = run({{3.5, 40, -20, 20, 1.1}}, 4, 0.1);
+  EXPECT_TRUE(frames[1].objects.empty());
+  ASSERT_EQ(frames[2].objects.size(), 1u);
+  ASSERT_EQ(frames[3].objects.size(), 1u);
+  const scene::SceneObject& o = frames[3].objects[0];
+  EXPECT_EQ(frames[2].objects[0].id, o.id);
+  // The edge is 3.5 - 3 * 0.1 m ahead of the last frame's foot point.
+  double nearest_forward = 1e9;
+  for (const Eigen::Vector3f& b : frames[3].blockers)
+    nearest_forward = std::min(nearest_forward, on_ground(b).x());
+  EXPECT_NEAR(nearest_forward, 3.2, 0.1);
+  EXPECT_GT(o.size[0], 3.0);  // across the path
+}
+
+TEST(NegativeObstacles, StairsDownAreFoundAtTheirTopEdge) {
+  // Steps of 0.17 m: the first alone is too shallow, the well below it is not.
+  std::vector<Pit> stairs;
+  for (int k = 0; k < 8; ++k) stairs.push_back({3.0 + 0.3 * k, 8.0, -1.2, 1.2, 0.17 * (k + 1)});
+  const std::vector<NegativeResult> frames = run(stairs, 3, 0.0);
+  ASSERT_EQ(frames[2].objects.size(), 1u);
+  double nearest_forward = 1e9;
+  for (const Eigen::Vector3f& b : frames[2].blockers)
+    nearest_forward = std::min(nearest_forward, on_ground(b).x());
+  EXPECT_GT(nearest_forward, 3.0 - 0.05);
+  EXPECT_LT(nearest_forward, 3.0 + 0.35);  // at the latest the second step's edge
+}
+
+TEST(NegativeObstacles, HolePassedByWhileWalkingKeepsItsId) {
+  const std::vector<NegativeResult> frames = run({{3.0, 3.6, -0.3, 0.3, 1.2}}, 8, 0.15);
+  int id = 0;
+  for (int k = 2; k < 8; ++k) {
+    ASSERT_EQ(frames[k].objects.size(), 1u) << "frame " << k;
+    if (id == 0) id = frames[k].objects[0].id;
+    EXPECT_EQ(frames[k].objects[0].id, id) << "frame " << k;
+  }
+  // The distance shrinks with the walk: 3.0 - 7 * 0.15 m ahead in the last frame.
+  EXPECT_NEAR(frames[7].objects[0].distance_m, std::hypot(3.0 - 7 * 0.15, kHeight), 0.12);
+}
+
+/// Runs a detector on a still camera over one set of pits a frame; the objects reported each frame.
+std::vector<std::size_t> reported_counts(const std::vector<std::vector<Pit>>& frames) {
+  const Rig rig;
+  NegativeDetector detector({}, SceneVolume{});
+  IdAllocator ids;
+  std::vector<std::size_t> out;
+  for (const std::vector<Pit>& pits : frames) {
+    const cv::Mat disp = rig.render(pits, 0);
+    FrameContext ctx;
+    ctx.geometry = rig.geometry;
+    ctx.disparity = &disp;
+    ctx.ground = rig.ground();
+    out.push_back(detector.process(ctx, ids).objects.size());
+  }
+  return out;
+}
+
+TEST(NegativeObstacles, OutliersThatDoNotComeBackAreNeverReported) {
+  // A patch under the ground at a new place every frame, >= 0.6 m from those of the two frames
+  // before (stereo outliers).
+  const Rig rig;
+  std::vector<std::vector<Pit>> frames;
+  for (int k = 0; k < 8; ++k) {
+    const double l = -1.4 + 1.2 * (k % 3);
+    frames.push_back({{2.0, 2.6, l, l + 0.6, 0.8}});
+    const cv::Mat disp = rig.render(frames.back(), 0);
+    EXPECT_EQ(find_negative_candidates(disp, rig.geometry, rig.ground(), {}, {}).size(), 1u) << "frame " << k;
+  }
+  EXPECT_EQ(reported_counts(frames), std::vector<std::size_t>(8, 0));
+}
+
+TEST(NegativeObstacles, HoleSeenInTwoFramesOnlyIsNeverReported) {
+  const std::vector<Pit> hole{{3.0, 3.6, -0.3, 0.3, 0.8}};
+  EXPECT_EQ(reported_counts({hole, {}, hole, {}, {}, {}}), std::vector<std::size_t>(6, 0));
+}
+
+TEST(NegativeObstacles, HoleMissingFromOneFrameIsStillConfirmed) {
+  const std::vector<Pit> hole{{3.0, 3.6, -0.3, 0.3, 0.8}};
+  // Seen in frames 0, 2 and 3: confirmed in frame 3.
+  EXPECT_EQ(reported_counts({hole, {}, hole, hole, hole}), (std::vector<std::size_t>{0, 0, 0, 1, 1}));
+}
+
+TEST(NegativeObstacles, TwoHolesApartAreTwoObjects) {
+  const std::vector<NegativeResult> frames =
+      run({{2.5, 3.0, -1.6, -1.0, 0.6}, {3.0, 3.5, 0.8, 1.4, 0.6}}, 3, 0.0);
+  ASSERT_EQ(frames[2].objects.size(), 2u);
+  EXPECT_NE(frames[2].objects[0].id, frames[2].objects[1].id);
+  const double a0 = frames[2].objects[0].azimuth_deg, a1 = frames[2].objects[1].azimuth_deg;
+  EXPECT_LT(std::min(a0, a1), -10);
+  EXPECT_GT(std::max(a0, a1), 10);
+}
+
+}  // namespace
+}  // namespace sov::segmentation
