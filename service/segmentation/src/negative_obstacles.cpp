@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
@@ -82,9 +83,19 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   const auto cam_h = static_cast<float>(ground.d);
 
   // Samples under the plane by more than extent_below_m whose crossing lies in the VOI; the grid
-  // counts the deep ones (more than below_m under).
+  // counts the deep ones (more than below_m under) and, where they are, the ground seen (within
+  // below_m of the plane). A deep sample crosses the plane where its pixel's ground would be, so
+  // a hole's cells see no ground (the hole is there), while a patch of ground whose disparity is
+  // too small by a pixel or two (weak texture, 3-4 m ahead) keeps most of its samples on the plane
+  // in the same cells.
   std::vector<Sample> samples;
-  cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1);
+  cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1);
+  auto cell_of = [&](float f, float l, int* cf, int* cl) {
+    if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) return false;
+    *cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
+    *cl = std::min(nl - 1, static_cast<int>((l + voi.half_width_m) / config.cell_m));
+    return true;
+  };
   for (int v = 0; v < disparity.rows; v += step) {
     const float* row = disparity.ptr<float>(v);
     const float y = (static_cast<float>(v) + 0.5f - static_cast<float>(g.cy)) * inv_f;
@@ -96,19 +107,28 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       const Eigen::Vector3f X((static_cast<float>(u) + 0.5f - static_cast<float>(g.cx)) * inv_f * z, y * z,
                               z);
       const float h = up.dot(X) + cam_h;
+      int cf = 0, cl = 0;
+      if (std::abs(h) <= config.below_m && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
+        ++seen_ground.at<int>(cf, cl);
+      }
       if (h >= -config.extent_below_m) continue;
       const Eigen::Vector3f P = X * (cam_h / (cam_h - h));
       const float f = fwd.dot(P), l = right.dot(P);
-      if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) continue;
-      const int cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
-      const int cl = std::min(nl - 1, static_cast<int>((l + voi.half_width_m) / config.cell_m));
+      if (!cell_of(f, l, &cf, &cl)) continue;
       samples.push_back({{u, v}, P, f, l, cf * nl + cl});
       if (h < -config.below_m) ++counts.at<int>(cf, cl);
     }
   }
   if (samples.empty()) return out;
 
-  cv::Mat occupied = counts >= std::max(1, config.min_cell_pixels);
+  cv::Mat occupied = cv::Mat::zeros(nf, nl, CV_8UC1);
+  for (int i = 0; i < nf * nl; ++i) {
+    const int deep = counts.at<int>(i), ground_seen = seen_ground.at<int>(i);
+    const bool hazard =
+        deep >= std::max(1, config.min_cell_pixels) &&
+        static_cast<float>(deep) >= config.min_deep_share * static_cast<float>(deep + ground_seen);
+    occupied.at<std::uint8_t>(i) = hazard ? 255 : 0;
+  }
   cv::Mat regions, stats, centroids;
   const int n = cv::connectedComponentsWithStats(occupied, regions, stats, centroids, 8, CV_32S);
   std::vector<int> keep(n, -1);  // region -> candidate index

@@ -50,6 +50,8 @@ struct NegativeConfig {
   float cell_m = 0.10f;
   /// A candidate cell needs this many pixels (of the subsampled grid) below the plane.
   int min_cell_pixels = 2;
+  /// ... and at least this share of its deep and ground samples deep (negative_obstacles.h).
+  float min_deep_share = 0.5f;
   /// A candidate region needs this many cells.
   int min_region_cells = 3;
   /// Frames a candidate must be seen in before it is reported ...
@@ -111,10 +113,12 @@ struct FreeSpaceConfig {
   /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
   float theta_bin_deg = 1.0f;
   float range_bin_m = 0.10f;
-  /// A map cell blocks when the obstacle surface its points stand for is at least this (m^2): each
-  /// point weighs its footprint (z * model_pixel_px / f)^2, so the threshold means the same at any
-  /// range (a lone stereo outlier far away weighs as little as one near).
-  float min_cell_area_m2 = 0.004f;
+  /// A map cell with points blocks when the obstacle surface its points and its 3x3 neighbours'
+  /// stand for is at least this (m^2): each point weighs its footprint (z * model_pixel_px / f)^2,
+  /// so the threshold means the same at any range (a lone stereo outlier far away weighs as little
+  /// as one near). The fused set holds only the confident points, about 40 % of one per 2x2 block
+  /// on a thin branch 3.7 m ahead: 0.002 is about a 7 x 7 cm patch of it.
+  float min_cell_area_m2 = 0.002f;
   /// Input pixels a point of the segmentation set stands for along each axis (the fused model
   /// holds one point per 2x2 block).
   float model_pixel_px = 2.0f;
