@@ -1,13 +1,136 @@
 #include "free_space.h"
 
-namespace sov::segmentation {
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 
-std::optional<scene::FreeSpace> find_free_space(const FrameContext& /*ctx*/,
-                                                const std::vector<int>& /*point_object*/,
-                                                const NegativeResult& /*negatives*/,
-                                                const FreeSpaceConfig& /*config*/,
-                                                const SceneVolume& /*voi*/) {
-  return std::nullopt;  // TODO(free-space helper)
+namespace sov::segmentation {
+namespace {
+
+constexpr float kDegPerRad = static_cast<float>(180.0 / std::numbers::pi);
+
+/// Accumulated weight of one map cell and its points furthest round to either side: a cell stands
+/// for the points between them, so an obstacle keeps its full angular extent (its mean would
+/// shrink it by up to half a cell each side, 4 cm at 4.5 m).
+struct Cell {
+  float weight = 0;
+  float theta_lo = 1e9f, theta_hi = -1e9f;
+  PolarBlocker lo, hi;
+};
+
+}  // namespace
+
+std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& points,
+                                         const std::vector<float>& weight,
+                                         const std::vector<Eigen::Vector3f>& always,
+                                         const GroundModel& ground, const FreeSpaceConfig& config,
+                                         const SceneVolume& voi) {
+  std::vector<PolarBlocker> out;
+  if (!(config.theta_bin_deg > 0) || !(config.range_bin_m > 0)) return out;
+  // Azimuth all round (a corridor turned 40 deg sees points 90 deg off the heading); range out to
+  // twice the VOI's depth, beyond which nothing can cut a corridor capped at forward_m within
+  // +-60 deg of it.
+  const int n_theta = static_cast<int>(std::ceil(360.0f / config.theta_bin_deg));
+  const float max_range = 2 * voi.forward_m;
+  const int n_range = static_cast<int>(std::ceil(max_range / config.range_bin_m));
+  std::vector<Cell> map(static_cast<std::size_t>(n_theta) * n_range);
+  const Eigen::Vector3f fwd = ground.forward.cast<float>(), right = ground.right.cast<float>();
+  const float big = std::max(config.min_cell_area_m2, 1e-6f);
+  auto add = [&](const Eigen::Vector3f& X, float w) {
+    const float f = fwd.dot(X), l = right.dot(X);
+    const float r = std::hypot(f, l);
+    if (!(r < max_range)) return;
+    const float theta = std::atan2(l, f) * kDegPerRad + 180.0f;
+    const int ti = std::clamp(static_cast<int>(theta / config.theta_bin_deg), 0, n_theta - 1);
+    const int ri = std::min(n_range - 1, static_cast<int>(r / config.range_bin_m));
+    Cell& c = map[static_cast<std::size_t>(ti) * n_range + ri];
+    c.weight += w;
+    if (theta < c.theta_lo) c.theta_lo = theta, c.lo = {f, l};
+    if (theta > c.theta_hi) c.theta_hi = theta, c.hi = {f, l};
+  };
+  for (std::size_t i = 0; i < points.size(); ++i) add(points[i], i < weight.size() ? weight[i] : big);
+  for (const Eigen::Vector3f& X : always) add(X, big);
+  // A cell with points blocks when its 3x3 neighbourhood holds enough surface: the end of an
+  // obstacle (a cell it only just reaches into) blocks with the rest of it, while a sparse cluster
+  // of outliers needs the surface on its own.
+  auto weight_at = [&](int ti, int ri) {
+    ti = (ti + n_theta) % n_theta;  // azimuth wraps round
+    return ri < 0 || ri >= n_range ? 0.0f : map[static_cast<std::size_t>(ti) * n_range + ri].weight;
+  };
+  for (int ti = 0; ti < n_theta; ++ti) {
+    for (int ri = 0; ri < n_range; ++ri) {
+      const Cell& c = map[static_cast<std::size_t>(ti) * n_range + ri];
+      if (!(c.weight > 0)) continue;
+      float support = 0;
+      for (int dt = -1; dt <= 1; ++dt) {
+        for (int dr = -1; dr <= 1; ++dr) support += weight_at(ti + dt, ri + dr);
+      }
+      if (support < config.min_cell_area_m2) continue;
+      out.push_back(c.lo);
+      if (c.theta_hi > c.theta_lo) out.push_back(c.hi);
+    }
+  }
+  return out;
+}
+
+double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_deg, double width_m,
+                      double max_depth_m) {
+  const double a = azimuth_deg / kDegPerRad, ca = std::cos(a), sa = std::sin(a), half = width_m / 2;
+  double depth = max_depth_m;
+  for (const PolarBlocker& b : blockers) {
+    const double along = b.forward * ca + b.lateral * sa;
+    const double across = b.lateral * ca - b.forward * sa;
+    if (along > 0 && std::abs(across) < half) depth = std::min(depth, along);
+  }
+  return std::max(depth, 0.0);
+}
+
+std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,
+                                                const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi) {
+  if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return std::nullopt;
+  // Without a plane the camera frame stands in for the heading frame (level, 1.6 m up).
+  const GroundModel ground = ctx.ground.value_or(GroundModel{});
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> weight;
+  if (ctx.points != nullptr) {
+    const auto& pts = *ctx.points;
+    const double px_m = config.model_pixel_px / std::max(ctx.geometry.f_px, 1.0);
+    for (std::size_t i = 0; i < pts.size() && i < point_object.size(); ++i) {
+      if (point_object[i] == 0) continue;
+      if (ctx.ground && i < ctx.height.size() &&
+          (ctx.height[i] < config.min_blocker_height_m || ctx.height[i] > voi.up_m)) {
+        continue;
+      }
+      const double side = pts[i].p_cam.z() * px_m;
+      points.push_back(pts[i].p_cam);
+      weight.push_back(static_cast<float>(side * side));
+    }
+  }
+  const std::vector<PolarBlocker> blockers =
+      polar_blockers(points, weight, negatives.blockers, ground, config, voi);
+
+  // Azimuths by increasing |a| (0, -1, +1, -2, ...), as the ground truth orders them: the first of
+  // those within depth_tolerance_m of the deepest wins.
+  const int steps = static_cast<int>(std::floor(config.max_azimuth_deg / config.azimuth_step_deg + 1e-6f));
+  std::vector<double> azimuth, depth;
+  double deepest = 0;
+  for (int k = 0; k <= 2 * steps; ++k) {
+    const int i = (k + 1) / 2 * (k % 2 == 1 ? -1 : 1);
+    azimuth.push_back(i * static_cast<double>(config.azimuth_step_deg));
+    depth.push_back(corridor_depth(blockers, azimuth.back(), config.min_width_m, voi.forward_m));
+    deepest = std::max(deepest, depth.back());
+  }
+  if (!(deepest > 0)) return std::nullopt;
+  std::size_t best = 0;
+  while (depth[best] < deepest - config.depth_tolerance_m) ++best;
+
+  scene::FreeSpace out{azimuth[best], depth[best], config.min_width_m};
+  for (double w = config.min_width_m + 0.05; w <= config.max_width_m + 1e-6; w += 0.05) {
+    if (corridor_depth(blockers, out.azimuth_deg, w, voi.forward_m) < out.depth_m - 1e-6) break;
+    out.width_m = w;
+  }
+  return out;
 }
 
 }  // namespace sov::segmentation

@@ -1,10 +1,23 @@
 #pragma once
 // The best free direction (the paper's section 3.3): the obstacles (standing, hanging and
-// negative) sampled radially around the camera's foot point in a theta-disparity histogram; the
-// free slice at least min_width_m wide closest to the heading, with its azimuth and depth.
+// negative) sampled radially around the camera's foot point in a theta-disparity map; the free
+// corridor at least min_width_m wide closest to the heading, with its azimuth and depth.
+//
+// The paper builds the map by a polar transform of the image around its bottom-centre pixel and
+// weights it by sin(theta) to undo the polar sampling. Here the map is built on the ground, in the
+// heading frame at the foot point (forward, lateral), so head roll and pitch do not bend it:
+// theta = azimuth (0 ahead, + right), radial bins of range on the ground. Each obstacle point
+// weighs its footprint, the surface it stands for, (z * model_pixel_px / f)^2 m^2: the count of
+// points on a surface falls with the square of the range while its area does not, so a cell's
+// weight is the obstacle surface in it and one threshold (min_cell_area_m2, on a cell and its 3x3
+// neighbours) rejects sparse stereo outliers at every range. A cell that blocks stands for its
+// points furthest round either way, so an obstacle keeps its angular extent. A confirmed negative
+// obstacle's crossing points always block.
 
 #include <optional>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "context.h"
 #include "negative_obstacles.h"
@@ -12,6 +25,25 @@
 #include "sov/segmentation/segmentation_config.h"
 
 namespace sov::segmentation {
+
+/// \brief A point of an occupied cell of the theta-disparity map on the ground (forward, lateral
+/// from the foot point, m).
+struct PolarBlocker {
+  float forward = 0, lateral = 0;
+};
+
+/// The occupied cells of the map: obstacle points (per point `weight`, m^2) and always-blocking
+/// points, as ground positions in the heading frame of `ground`.
+std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& points,
+                                         const std::vector<float>& weight,
+                                         const std::vector<Eigen::Vector3f>& always,
+                                         const GroundModel& ground, const FreeSpaceConfig& config,
+                                         const SceneVolume& voi);
+
+/// Free depth along `azimuth_deg` (relative to the heading) of a corridor `width_m` wide, capped
+/// at max_depth_m: the nearest blocker ahead whose offset from the axis is under width / 2.
+double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_deg, double width_m,
+                      double max_depth_m);
 
 /// `point_object` is ObstacleResult::point_object (per point, 0 none).
 std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,

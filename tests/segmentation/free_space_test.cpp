@@ -1,0 +1,165 @@
+// The best free direction on synthetic point sets: boxes and holes placed on the ground in the
+// heading frame, seen by a camera 1.6 m up with a chosen pitch and roll.
+#include "free_space.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace sov::segmentation {
+namespace {
+
+constexpr double kHeight = 1.6, kDeg = 3.14159265358979 / 180.0, kF = 700;
+
+/// A camera at the foot point's height, pitched down and rolled, and the points it sees, built in
+/// the heading frame (forward, lateral = right, up).
+class Scene {
+ public:
+  explicit Scene(double pitch_deg = 12, double roll_deg = 0) {
+    const double p = pitch_deg * kDeg, r = roll_deg * kDeg;
+    const Eigen::Vector3d x0(0, 1, 0), y0(-std::sin(p), 0, -std::cos(p)), z(std::cos(p), 0, -std::sin(p));
+    x_ = std::cos(r) * x0 + std::sin(r) * y0;  // roll about the optical axis
+    y_ = -std::sin(r) * x0 + std::cos(r) * y0;
+    z_ = z;
+    ground_.up = Eigen::Vector3d(x_.z(), y_.z(), z_.z());
+    ground_.d = kHeight;
+    ground_.complete_frame();
+  }
+  Eigen::Vector3f to_camera(double f, double l, double u) const {
+    const Eigen::Vector3d W(f, l, u - kHeight);
+    return Eigen::Vector3f(static_cast<float>(W.dot(x_)), static_cast<float>(W.dot(y_)),
+                           static_cast<float>(W.dot(z_)));
+  }
+  /// The front face of a box at forward f, lateral l0..l1, up to top, one point a model pixel
+  /// (2 input pixels) apart as the fused set holds them.
+  void box(double f, double l0, double l1, double top, int object = 1) {
+    const double spacing = f * 2 / kF;
+    for (double l = l0; l <= l1; l += spacing) {
+      for (double u = 0.02; u <= top; u += spacing) add(f, l, u, object);
+    }
+  }
+  void add(double f, double l, double u, int object) {
+    fusion::SegmentationPoint p;
+    p.p_cam = to_camera(f, l, u);
+    points_.push_back(p);
+    object_.push_back(object);
+  }
+  std::optional<scene::FreeSpace> free_space(const NegativeResult& negatives = {},
+                                             const FreeSpaceConfig& config = {}) {
+    FrameContext ctx;
+    ctx.geometry = {kF, 640, 360, 0.15, {1280, 720}};
+    ctx.points = &points_;
+    ctx.ground = ground_;
+    for (const auto& p : points_) ctx.height.push_back(ground_.height(p.p_cam));
+    return find_free_space(ctx, object_, negatives, config, SceneVolume{});
+  }
+
+ private:
+  Eigen::Vector3d x_, y_, z_;
+  GroundModel ground_;
+  std::vector<fusion::SegmentationPoint> points_;
+  std::vector<int> object_;
+};
+
+TEST(FreeSpace, NothingAroundIsStraightAheadFullDepthAndWidth) {
+  Scene s;
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+  EXPECT_NEAR(fs->width_m, 5.0, 1e-6);
+}
+
+TEST(FreeSpace, BoxOnThePathTurnsTheCorridorJustPastIt) {
+  Scene s;
+  s.box(2.0, -0.3, 0.3, 1.0);
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->depth_m, 5.0);
+  // The box's corner (2 m ahead, 0.3 m aside) must be half a corridor off its axis:
+  // 2 sin(a) - 0.3 cos(a) >= 0.45 from a = 22 deg. The box is symmetric: left wins the tie.
+  EXPECT_LT(fs->azimuth_deg, 0);
+  EXPECT_NEAR(std::abs(fs->azimuth_deg), 22, 1.01);
+  EXPECT_GE(fs->width_m, FreeSpaceConfig{}.min_width_m);
+}
+
+TEST(FreeSpace, PointsOfNoObstacleDoNotBlock) {
+  Scene s;
+  s.box(2.0, -0.3, 0.3, 1.0, /*object=*/0);
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+}
+
+TEST(FreeSpace, LowPartsBelowTheBlockerHeightDoNotBlock) {
+  Scene s;
+  s.box(2.0, -0.3, 0.3, 0.10);  // lower than min_blocker_height_m
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+}
+
+TEST(FreeSpace, SparseOutliersDoNotBlockADensePatchDoes) {
+  Scene sparse;
+  for (int k = 0; k < 3; ++k) sparse.add(3.0, -0.05 * k, 1.0, 1);
+  const auto a = sparse.free_space();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->azimuth_deg, 0);
+  EXPECT_EQ(a->depth_m, 5.0);
+
+  Scene patch;  // a 10 cm pole, 1.5 m tall
+  patch.box(3.0, -0.05, 0.05, 1.5);
+  const auto b = patch.free_space();
+  ASSERT_TRUE(b);
+  EXPECT_NE(b->azimuth_deg, 0);
+}
+
+TEST(FreeSpace, AConfirmedHoleBlocks) {
+  Scene s;
+  NegativeResult neg;
+  for (double f = 2.5; f <= 3.1; f += 0.05) {
+    for (double l = -0.3; l <= 0.3; l += 0.05) neg.blockers.push_back(s.to_camera(f, l, 0));
+  }
+  const auto fs = s.free_space(neg);
+  ASSERT_TRUE(fs);
+  EXPECT_NE(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+}
+
+TEST(FreeSpace, ObstacleJustShortOfFullDepthIsWithinTheTolerance) {
+  Scene s;
+  s.box(4.9, -0.5, 0.5, 1.0);
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);  // 4.9 m ahead is within 0.25 m of the deepest (5 m)
+  EXPECT_NEAR(fs->depth_m, 4.9, 0.02);
+}
+
+TEST(FreeSpace, HeadRollAndPitchDoNotMoveTheAnswer) {
+  Scene level(12, 0), tilted(20, 8);
+  for (Scene* s : {&level, &tilted}) {
+    s->box(2.0, -1.2, -0.2, 1.0);
+    s->box(3.0, 0.4, 1.0, 1.5);
+  }
+  const auto a = level.free_space(), b = tilted.free_space();
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->azimuth_deg, b->azimuth_deg);
+  EXPECT_NEAR(a->depth_m, b->depth_m, 0.05);
+  EXPECT_NEAR(a->width_m, b->width_m, 0.051);
+}
+
+TEST(FreeSpace, WidthIsTheWidestCorridorFreeToTheDepth) {
+  Scene s;
+  s.box(2.0, -2.0, -0.8, 1.0);  // a gap of 1.6 m between two boxes, centred on the path
+  s.box(2.0, 0.8, 2.0, 1.0);
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+  EXPECT_NEAR(fs->width_m, 1.6, 0.051);
+}
+
+}  // namespace
+}  // namespace sov::segmentation
