@@ -39,6 +39,27 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
     }
     if (ground) ++votes[sp];
   }
+  // The current disparity votes too (every 4th pixel, as a measurement of the plane itself):
+  // where the fused model has not confirmed its points yet (new ground at the image's bottom, a
+  // region it lost) the superpixels still know the ground.
+  if (ctx.disparity != nullptr && !ctx.disparity->empty()) {
+    const GroundModel& gm = *ctx.ground;
+    const pipeline::RectifiedGeometry& geo = ctx.geometry;
+    const double fb = geo.f_px * geo.baseline_m, inv_f = 1.0 / geo.f_px;
+    constexpr int kStep = 4;
+    for (int v = kStep / 2; v < ctx.disparity->rows; v += kStep) {
+      const float* drow = ctx.disparity->ptr<float>(v);
+      const int* srow = ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
+      const double base = gm.up.y() * (v + 0.5 - geo.cy) * inv_f + gm.up.z();
+      for (int u = kStep / 2; u < ctx.disparity->cols; u += kStep) {
+        if (!(drow[u] > 0)) continue;
+        const double h = (gm.up.x() * (u + 0.5 - geo.cx) * inv_f + base) * (fb / drow[u]) + gm.d;
+        const auto sp = static_cast<std::size_t>(srow[std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1)]);
+        ++counts[sp];
+        if (std::abs(h) < config.inlier_m) ++votes[sp];
+      }
+    }
+  }
   std::vector<std::uint8_t> ground_sp(static_cast<std::size_t>(ctx.superpixel_count), 0);
   for (std::size_t k = 0; k < ground_sp.size(); ++k) {
     ground_sp[k] = counts[k] >= 3 &&
@@ -62,22 +83,29 @@ void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& grou
   const GroundModel& g = *ctx.ground;
   const pipeline::RectifiedGeometry& geo = ctx.geometry;
   const double fb = geo.f_px * geo.baseline_m, inv_f = 1.0 / geo.f_px;
-  // Height of the pixel's 3-D point: up . r * z + d with z = fb / disparity.
-  for (int v = 0; v < labels.rows; ++v) {
+  // Height of the pixel's 3-D point: up . r * z + d with z = fb / disparity. Decided on every 2x2
+  // block's top-left pixel (the model's resolution) and written to the block.
+  for (int v = 0; v < labels.rows; v += 2) {
     const float* drow = ctx.disparity->ptr<float>(v);
     auto* lrow = labels.ptr<std::uint16_t>(v);
+    auto* lrow2 = v + 1 < labels.rows ? labels.ptr<std::uint16_t>(v + 1) : nullptr;
     const int* srow = ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
-    const double y = (v + 0.5 - geo.cy) * inv_f;
+    const double y = (v + 1.0 - geo.cy) * inv_f;
     const double base = g.up.y() * y + g.up.z();
-    for (int u = 0; u < labels.cols; ++u) {
-      if (lrow[u] != scene::kLabelNone || !(drow[u] > 0)) continue;
+    for (int u = 0; u < labels.cols; u += 2) {
+      if (!(drow[u] > 0)) continue;
       if (ground_superpixels[static_cast<std::size_t>(
               srow[std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1)])] == 0) {
         continue;
       }
       const double z = fb / drow[u];
-      const double h = (g.up.x() * (u + 0.5 - geo.cx) * inv_f + base) * z + g.d;
-      if (std::abs(h) < config.grow_max_m) lrow[u] = scene::kLabelGround;
+      const double h = (g.up.x() * (u + 1.0 - geo.cx) * inv_f + base) * z + g.d;
+      if (std::abs(h) >= config.grow_max_m) continue;
+      const int u1 = std::min(u + 1, labels.cols - 1);
+      for (int uu = u; uu <= u1; ++uu) {
+        if (lrow[uu] == scene::kLabelNone) lrow[uu] = scene::kLabelGround;
+        if (lrow2 != nullptr && lrow2[uu] == scene::kLabelNone) lrow2[uu] = scene::kLabelGround;
+      }
     }
   }
 }

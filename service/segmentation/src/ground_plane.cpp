@@ -100,42 +100,72 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   // direction), column = disparity. The ground is the line disparity = a * q + c, a = -fb / height,
   // c = 0 when n0 is the true normal (a pitch error of the prior shows as c != 0).
   const double dq = config.histogram_step / g.f_px;
-  const int rows = static_cast<int>(std::ceil((kMaxQ - kMinQ) / dq));
+  double q_lo = kMaxQ, q_hi = kMinQ;
+  for (const Sample& s : samples) {
+    const double q = n0.dot(s.r);
+    if (q >= kMinQ && q < kMaxQ) q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q);
+  }
+  if (q_hi <= q_lo) return std::nullopt;
+  const int rows = static_cast<int>((q_hi - q_lo) / dq) + 1;
   const double bin = config.disparity_bin_px;
   const int cols = static_cast<int>(std::ceil(std::min(fb / 0.3, 4.0 * g.f_px) / bin)) + 1;
   cv::Mat hist = cv::Mat::zeros(rows, cols, CV_32SC1);
+  std::vector<int> row_count(static_cast<std::size_t>(rows), 0);
   for (const Sample& s : samples) {
     const double q = n0.dot(s.r);
     if (q < kMinQ || q >= kMaxQ) continue;
-    const int qi = static_cast<int>((q - kMinQ) / dq), di = static_cast<int>(s.disparity / bin);
-    if (qi >= 0 && qi < rows && di < cols) ++hist.at<int>(qi, di);
+    const int qi = static_cast<int>((q - q_lo) / dq), di = static_cast<int>(s.disparity / bin);
+    if (qi >= 0 && qi < rows && di < cols) ++hist.at<int>(qi, di), ++row_count[static_cast<std::size_t>(qi)];
   }
-  // Vote over lines: every camera height from min to max (a step of ~half a bin at q = -1) and an
-  // intercept range that is narrow when the prior is trusted. A line collects its row's bins +-1.
+  std::vector<int> used_rows;
+  for (int qi = 0; qi < rows; ++qi) {
+    if (row_count[static_cast<std::size_t>(qi)] > 0) used_rows.push_back(qi);
+  }
+  // A line collects its rows' bins +-1.
+  auto score_of = [&](double a, double c) {
+    int score = 0;
+    for (int qi : used_rows) {
+      const double q = q_lo + (qi + 0.5) * dq;
+      const int di = static_cast<int>((a * q + c) / bin);
+      if (di < 1 || di + 1 >= cols) continue;
+      const int* row = hist.ptr<int>(qi);
+      score += row[di - 1] + row[di] + row[di + 1];
+    }
+    return score;
+  };
+  // Vote over lines, coarse to fine: camera heights from min to max (the fine step moves the line
+  // by about a bin at q = -1) and an intercept range that is narrow when the prior is trusted.
   const double c_max = narrow ? 3.0 : 0.35 * fb;  // 0.35 fb: about 20 deg of pitch at 1.6 m
   const double c_step = narrow ? bin : 4 * bin;
-  double best_score = 0, best_a = 0, best_c = 0;
-  for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + bin * h / fb) {
-    const double a = -fb / h;
-    for (double c = -c_max; c <= c_max + 1e-9; c += c_step) {
-      double score = 0;
-      for (int qi = 0; qi < rows; ++qi) {
-        const double q = kMinQ + (qi + 0.5) * dq;
-        const int di = static_cast<int>((a * q + c) / bin);
-        if (di < 1 || di + 1 >= cols) continue;
-        const int* row = hist.ptr<int>(qi);
-        score += row[di - 1] + row[di] + row[di + 1];
-      }
-      if (score > best_score) best_score = score, best_a = a, best_c = c;
+  int best_score = 0;
+  double best_h = 0, best_c = 0;
+  for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + 4 * bin * h / fb) {
+    for (double c = -c_max; c <= c_max + 1e-9; c += 2 * c_step) {
+      const int score = score_of(-fb / h, c);
+      if (score > best_score) best_score = score, best_h = h, best_c = c;
     }
   }
+  if (best_score > 0) {
+    const double h_lo = best_h / (1.0 + 4 * bin * best_h / fb), h_hi = best_h * (1.0 + 4 * bin * best_h / fb);
+    const double c_lo = best_c - 2 * c_step, c_hi = best_c + 2 * c_step;
+    for (double h = h_lo; h <= h_hi; h *= 1.0 + bin * h / fb) {
+      for (double c = c_lo; c <= c_hi + 1e-9; c += c_step) {
+        const int score = score_of(-fb / h, c);
+        if (score > best_score) best_score = score, best_h = h, best_c = c;
+      }
+    }
+  }
+  const double best_a = -fb / std::max(best_h, 1e-6);
   if (best_score <= 0) return std::nullopt;
   auto plane = model_from_m(best_a * n0 + best_c * Eigen::Vector3d::UnitZ(), fb);
   if (!plane) return std::nullopt;
   // Least squares on the pixels within the inlier distance, twice (the second with the refined
   // plane's own inliers), then the final count.
+  // The last pass uses half the inlier distance: a kerb's road 12-16 cm below, within inlier_m,
+  // would otherwise tilt the plane towards it.
   refine(samples, fb, config.inlier_m * 2, &*plane);
   refine(samples, fb, config.inlier_m, &*plane);
+  refine(samples, fb, config.inlier_m * 0.5, &*plane);
   int n = 0;
   for (const Sample& s : samples) {
     if (std::abs(plane->height(Eigen::Vector3d(s.r * (fb / s.disparity)))) < config.inlier_m) ++n;
