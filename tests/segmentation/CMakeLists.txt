@@ -1,0 +1,3 @@
+# The segmentation's parts are internal (service/segmentation/src): their tests see that folder.
+sov_add_test(ground_test SOURCES ground_test.cpp DEPS sov_segmentation)
+target_include_directories(ground_test PRIVATE ${CMAKE_SOURCE_DIR}/service/segmentation/src)

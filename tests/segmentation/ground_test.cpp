@@ -1,0 +1,233 @@
+// The ground plane from a disparity map (gravity-aligned V-disparity, least squares, tracking),
+// the gravity filter, and the ground labels grown over superpixels.
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "ground_labels.h"
+#include "ground_plane.h"
+#include "sov/scene/labels.h"
+#include "sov/segmentation/gravity.h"
+
+namespace sov::segmentation {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+pipeline::RectifiedGeometry geometry() {
+  pipeline::RectifiedGeometry g;
+  g.f_px = 700;
+  g.cx = 640;
+  g.cy = 360;
+  g.baseline_m = 0.15;
+  g.size = {1280, 720};
+  return g;
+}
+
+/// The up direction of a camera pitched down by `pitch` and rolled by `roll` (radians), camera
+/// frame (x right, y down, z forward).
+Eigen::Vector3d up_of(double pitch, double roll) {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return R * -Eigen::Vector3d::UnitY();
+}
+
+/// Disparity of the plane up . X + h = 0 on every pixel whose ray hits it in front, plus an
+/// optional box face: a fronto-parallel rectangle at depth box_z (disparity f b / box_z).
+cv::Mat plane_disparity(const pipeline::RectifiedGeometry& g, const Eigen::Vector3d& up, double h,
+                        cv::Rect box = {}, double box_z = 0) {
+  cv::Mat d(g.size, CV_32FC1, cv::Scalar(0));
+  const double fb = g.f_px * g.baseline_m;
+  for (int v = 0; v < d.rows; ++v) {
+    for (int u = 0; u < d.cols; ++u) {
+      const Eigen::Vector3d r((u + 0.5 - g.cx) / g.f_px, (v + 0.5 - g.cy) / g.f_px, 1.0);
+      const double q = up.dot(r);  // ground: z = -h / q, in front when q < 0
+      if (q < -1e-3) {
+        const double z = -h / q;
+        if (z < 40) d.at<float>(v, u) = static_cast<float>(fb / z);
+      }
+      if (box.contains({u, v})) d.at<float>(v, u) = static_cast<float>(fb / box_z);
+    }
+  }
+  return d;
+}
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+TEST(GroundPlane, RecoversAPitchedAndRolledGroundWithTheGravityPrior) {
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(13 * kPi / 180, 4 * kPi / 180);
+  const cv::Mat d = plane_disparity(g, up, 1.62);
+  // The prior is gravity with a 1.5 degree error, as a walking head's filter gives.
+  const Eigen::Vector3d prior = Eigen::AngleAxisd(1.5 * kPi / 180, Eigen::Vector3d::UnitZ()) * up;
+  int inliers = 0;
+  auto plane = fit_ground_plane(d, g, prior, true, GroundConfig{}, &inliers);
+  ASSERT_TRUE(plane.has_value());
+  EXPECT_LT(angle_deg(plane->up, up), 0.05);
+  EXPECT_NEAR(plane->d, 1.62, 0.005);
+  EXPECT_GT(inliers, 10000);
+  // The heading frame: forward is horizontal and right-handed with up.
+  EXPECT_NEAR(plane->forward.dot(plane->up), 0.0, 1e-9);
+  EXPECT_NEAR(plane->right.dot(plane->up), 0.0, 1e-9);
+  EXPECT_GT(plane->forward.z(), 0.9);
+}
+
+TEST(GroundPlane, FindsAPitchedGroundWithoutAPrior) {
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 0);
+  auto plane = fit_ground_plane(plane_disparity(g, up, 1.55), g, -Eigen::Vector3d::UnitY(), false, GroundConfig{},
+                                nullptr);
+  ASSERT_TRUE(plane.has_value());
+  EXPECT_LT(angle_deg(plane->up, up), 0.05);
+  EXPECT_NEAR(plane->d, 1.55, 0.005);
+}
+
+TEST(GroundPlane, ABoxInFrontDoesNotMoveThePlane) {
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 2 * kPi / 180);
+  // A large box face 2.5 m ahead covering a third of the ground's rows.
+  const cv::Mat d = plane_disparity(g, up, 1.6, cv::Rect(300, 300, 600, 300), 2.5);
+  auto plane = fit_ground_plane(d, g, up, true, GroundConfig{}, nullptr);
+  ASSERT_TRUE(plane.has_value());
+  EXPECT_LT(angle_deg(plane->up, up), 0.05);
+  EXPECT_NEAR(plane->d, 1.6, 0.005);
+}
+
+TEST(GroundPlane, NoGroundInAnEmptyOrWallOnlyMap) {
+  const auto g = geometry();
+  cv::Mat empty(g.size, CV_32FC1, cv::Scalar(0));
+  EXPECT_FALSE(fit_ground_plane(empty, g, -Eigen::Vector3d::UnitY(), false, GroundConfig{}, nullptr));
+  cv::Mat wall(g.size, CV_32FC1, cv::Scalar(30.0));  // a fronto-parallel wall 3.5 m ahead
+  EXPECT_FALSE(fit_ground_plane(wall, g, -Eigen::Vector3d::UnitY(), false, GroundConfig{}, nullptr));
+}
+
+TEST(GroundTracker, KeepsThePredictionWhenAMeasurementJumpsAndFollowsTheMotion) {
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 0);
+  GroundTracker tracker{GroundConfig{}};
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  auto first = tracker.update(plane_disparity(g, up, 1.6), g, -up, still, 1.0);
+  ASSERT_EQ(first.source, GroundSource::kMeasured);
+  // A frame whose disparity shows a surface 40 cm higher (a table, a bench): rejected.
+  auto jump = tracker.update(plane_disparity(g, up, 1.2), g, -up, still, 1.0);
+  EXPECT_EQ(jump.source, GroundSource::kPredicted);
+  EXPECT_TRUE(jump.rejected);
+  ASSERT_TRUE(jump.plane.has_value());
+  EXPECT_NEAR(jump.plane->d, 1.6, 0.01);
+  // The camera rises 5 cm (X_curr = X_prev - 0.05 up... in camera terms T_curr_prev moves points
+  // down): the prediction follows, and the matching measurement is accepted.
+  Eigen::Isometry3d rise = Eigen::Isometry3d::Identity();
+  rise.translation() = -0.05 * up;  // points move down relative to a camera that went up
+  auto moved = tracker.update(plane_disparity(g, up, 1.65), g, -up, rise, 1.0);
+  EXPECT_EQ(moved.source, GroundSource::kMeasured);
+  ASSERT_TRUE(moved.plane.has_value());
+  EXPECT_NEAR(moved.plane->d, 1.65, 0.01);
+}
+
+TEST(GroundTracker, RejectsAPlaneFarFromLevel) {
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 0);
+  GroundTracker tracker{GroundConfig{}};
+  // Gravity says the true up is 15 degrees away: that surface is a steep slope, not the ground.
+  const Eigen::Vector3d gravity_up = Eigen::AngleAxisd(15 * kPi / 180, Eigen::Vector3d::UnitZ()) * up;
+  auto e = tracker.update(plane_disparity(g, up, 1.6), g, -gravity_up, Eigen::Isometry3d::Identity(), 1.0);
+  EXPECT_FALSE(e.plane.has_value());
+}
+
+TEST(Gravity, ConvergesToGravityWhileWalkingAccelerationsAverageOut) {
+  GravityEstimator est(1.0);
+  // IMU at rest but shaken vertically and sideways as a walking head is (+-2.4 m/s^2 at the step
+  // frequency 2 Hz, +-0.8 m/s^2 at the stride frequency 1 Hz), tilted so that gravity is along
+  // (0.2, 0, -1) normalised in the IMU frame; 200 Hz for 10 s. The filter (tau 1 s) passes 16 %
+  // of the 1 Hz sway: 0.8 * 0.16 / 9.81 rad = 0.7 deg, plus a little of the bob. The ground search
+  // needs the prior within the V-disparity's narrow intercept range, +-3 px = 1.6 deg at 1.6 m.
+  const Eigen::Vector3d down = Eigen::Vector3d(0.2, 0, -1).normalized();
+  double worst = 0, sum = 0;
+  int n = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k / 200.0;
+    const Eigen::Vector3d shake(0.8 * std::sin(2 * kPi * 1.0 * t), 0, 2.4 * std::sin(2 * kPi * 2.0 * t));
+    const Eigen::Vector3d f = -9.81 * down + shake;
+    recording::ImuSample s;
+    s.t = static_cast<TimestampNs>(1'000'000'000LL + k * 5'000'000LL);
+    s.accel = cv::Vec3d(f.x(), f.y(), f.z());
+    s.gyro = cv::Vec3d(0, 0, 0);
+    est.add(s);
+    if (t >= 5.0) {
+      const double e = angle_deg(*est.down_imu(), down);
+      worst = std::max(worst, e), sum += e, ++n;
+    }
+  }
+  EXPECT_LT(worst, 1.6);
+  EXPECT_LT(sum / n, 1.0);
+  EXPECT_GT(est.settled_s(), 9.0);
+}
+
+TEST(Gravity, TheGyroCarriesTheDirectionThroughATurn) {
+  GravityEstimator est(1.0);
+  // A 90 degree roll in 1 s about x: gravity turns from -z to +y... in the body, against the turn.
+  Eigen::Vector3d down(0, 0, -1);
+  const double w = kPi / 2;  // rad/s about x
+  for (int k = 0; k <= 200; ++k) {
+    recording::ImuSample s;
+    s.t = static_cast<TimestampNs>(1'000'000'000LL + k * 5'000'000LL);
+    const Eigen::Vector3d d_body = Eigen::AngleAxisd(-w * k / 200.0, Eigen::Vector3d::UnitX()) * down;
+    const Eigen::Vector3d f = -9.81 * d_body;
+    s.accel = cv::Vec3d(f.x(), f.y(), f.z());
+    s.gyro = cv::Vec3d(w, 0, 0);
+    est.add(s);
+  }
+  const Eigen::Vector3d expected = Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX()) * down;
+  EXPECT_LT(angle_deg(*est.down_imu(), expected), 0.5);
+}
+
+TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
+  const auto g = geometry();
+  FrameContext ctx;
+  ctx.geometry = g;
+  GroundModel gm;
+  gm.up = -Eigen::Vector3d::UnitY();
+  gm.d = 1.6;
+  gm.complete_frame();
+  ctx.ground = gm;
+  // Two superpixels (left and right half, at scale 8): the left has 8 ground points and 2 points
+  // 0.2 m up (grown to ground: the superpixel votes ground, they are within grow_max); the right
+  // has a pole: 10 points 0.2-2 m up and 2 on the ground (it stays obstacle).
+  std::vector<fusion::SegmentationPoint> pts;
+  auto add = [&](double x, double height, double z, int u) {
+    fusion::SegmentationPoint p;
+    p.p_cam = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(1.6 - height), static_cast<float>(z));
+    p.pixel = {u, 600};
+    pts.push_back(p);
+  };
+  for (int i = 0; i < 8; ++i) add(-1, 0.02 * (i % 3), 3, 100 + i);
+  add(-1, 0.2, 3, 120), add(-1, 0.22, 3, 121);
+  for (int i = 0; i < 10; ++i) add(1, 0.2 + 0.2 * i, 3, 1000 + i);
+  add(1, 0.0, 3, 1020), add(1, 0.05, 3, 1021);
+  ctx.points = &pts;
+  ctx.superpixels = cv::Mat(90, 160, CV_32SC1, cv::Scalar(0));
+  ctx.superpixels(cv::Rect(80, 0, 80, 90)).setTo(1);
+  ctx.superpixel_scale = 8;
+  ctx.superpixel_count = 2;
+  const auto sp = label_ground_points(ctx, GroundConfig{}, SceneVolume{});
+  ASSERT_EQ(sp.size(), 2u);
+  EXPECT_EQ(sp[0], 1);
+  EXPECT_EQ(sp[1], 0);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(ctx.is_ground[static_cast<std::size_t>(i)], 1) << i;
+  for (int i = 10; i < 20; ++i) EXPECT_EQ(ctx.is_ground[static_cast<std::size_t>(i)], 0) << i;
+  EXPECT_EQ(ctx.is_ground[20], 1);
+  EXPECT_NEAR(ctx.height[12], 0.6, 1e-5);
+  cv::Mat labels = cv::Mat::zeros(g.size, CV_16UC1);
+  paint_ground(ctx, sp, GroundConfig{}, labels);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 100), scene::kLabelGround);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 1003), scene::kLabelNone);
+}
+
+}  // namespace
+}  // namespace sov::segmentation
