@@ -110,7 +110,8 @@ std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
   for (int k = 0; k <= 2 * steps; ++k) {
     const int i = (k + 1) / 2 * (k % 2 == 1 ? -1 : 1);
     const double az = i * options.step_deg;
-    const double depth = corridor_depth(g.blockers, g.foot, g.direction(az), options.min_width_m, voi.forward_m);
+    const double depth =
+        corridor_depth(g.blockers, g.foot, g.direction(az), options.min_width_m, voi.forward_m);
     if (depth > best_depth + 1e-9) best_depth = depth, best_az = az;
   }
   if (best_depth <= 0) return std::nullopt;
@@ -131,9 +132,7 @@ scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& s
   out.frame = frame;
   const scene::GroundPlane g = ground_plane_in_camera(T_world_cam0);
   out.ground = g;
-  const Vector3d up(g.normal[0], g.normal[1], g.normal[2]);
-  const Vector3d fwd = (Vector3d::UnitZ() - up.z() * up).normalized();
-  const Vector3d right = fwd.cross(up);
+  const scene::VoiMembership inside(g, voi);
 
   struct Stats {
     int u0 = std::numeric_limits<int>::max(), v0 = std::numeric_limits<int>::max(), u1 = -1, v1 = -1;
@@ -155,11 +154,7 @@ scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& s
       s.v1 = std::max(s.v1, v + 1);
       const double z = depth[u];
       const Vector3d X(z * (u + 0.5 - camera.cx) / camera.f_px, z * yn, z);
-      const double height = up.dot(X) + g.d, forward = fwd.dot(X), lateral = right.dot(X);
-      if (forward < 0 || forward > voi.forward_m || std::abs(lateral) > voi.half_width_m ||
-          height < -voi.down_m || height > voi.up_m) {
-        continue;
-      }
+      if (!inside.contains(X.x(), X.y(), X.z())) continue;
       ++s.voi_pixels;
       s.lo = s.lo.cwiseMin(X), s.hi = s.hi.cwiseMax(X);
       s.nearest = std::min(s.nearest, X.norm());

@@ -24,17 +24,13 @@
 #include "sov/common/time.h"
 #include "sov/scene/labels.h"
 #include "sov/scene/scene_frame.h"
+#include "sov/scene/volume_of_interest.h"
 #include "sov/sim/renderer.h"
 #include "sov/sim/scene.h"
 
 namespace sov::sim {
 
-struct VolumeOfInterest {
-  double forward_m = 5.0;
-  double half_width_m = 2.5;
-  double up_m = 2.2;
-  double down_m = 2.0;
-};
+using scene::VolumeOfInterest;
 
 /// \brief Free-space search: corridors at least min_width_m wide, azimuths -max..+max in 1 deg steps.
 struct FreeSpaceOptions {
