@@ -200,14 +200,9 @@ int main(int argc, char** argv) {
 
   std::optional<sim::SimSetup> setup;
   if (seed_opt->has_value()) {
-    sim::SimOptions so;
-    so.scenario = *p.value("--scenario");
-    so.seed = static_cast<std::uint64_t>(**seed_opt);
-    so.frames = static_cast<int>(rec->frame_count());
-    so.width = rec->calibration().image_width;
-    so.height = rec->calibration().image_height;
-    so.out = "unused";
-    auto su = sim::make_setup(so);
+    auto su = sim::make_setup_for_recording(*p.value("--scenario"), static_cast<std::uint64_t>(**seed_opt),
+                                            rec->frame_count(), rec->calibration().image_width,
+                                            rec->calibration().image_height);
     if (!su) return fail(su.error().message);
     setup = std::move(*su);
   }

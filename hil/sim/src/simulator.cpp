@@ -165,6 +165,17 @@ Result<SimSetup> make_setup(const SimOptions& o) {
   return s;
 }
 
+Result<SimSetup> make_setup_for_recording(const std::string& scenario, std::uint64_t seed, std::size_t frames,
+                                          int width, int height) {
+  SimOptions o;
+  o.scenario = scenario;
+  o.seed = seed;
+  o.frames = static_cast<int>(frames);
+  o.width = width;
+  o.height = height;
+  return make_setup(o);  // an unknown scenario is build_scenario's error
+}
+
 namespace {
 
 Status write_recording_impl(const SimOptions& o, SimStats* stats) {

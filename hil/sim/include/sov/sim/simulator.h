@@ -55,6 +55,10 @@ struct SimSetup {
   Scene scene;
 };
 Result<SimSetup> make_setup(const SimOptions& options);
+/// \brief The setup of a recording sov-sim wrote with --scenario and --seed, from the recording's
+/// frame count and image size (the other inputs of make_setup), for tools that score it.
+Result<SimSetup> make_setup_for_recording(const std::string& scenario, std::uint64_t seed, std::size_t frames,
+                                          int width, int height);
 
 /// \brief Writes the recording to options.out (absent or empty). Rendering runs on `threads`
 /// threads while a writer thread encodes and writes the previous frame's four PNGs.
