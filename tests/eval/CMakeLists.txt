@@ -1,1 +1,2 @@
 sov_add_test(disparity_metrics_test SOURCES disparity_metrics_test.cpp DEPS sov_eval)
+sov_add_test(scene_metrics_test SOURCES scene_metrics_test.cpp DEPS sov_eval)
