@@ -132,9 +132,7 @@ scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& s
   out.frame = frame;
   const scene::GroundPlane g = ground_plane_in_camera(T_world_cam0);
   out.ground = g;
-  const Vector3d up(g.normal[0], g.normal[1], g.normal[2]);
-  const Vector3d fwd = (Vector3d::UnitZ() - up.z() * up).normalized();
-  const Vector3d right = fwd.cross(up);
+  const scene::VoiMembership inside(g, voi);
 
   struct Stats {
     int u0 = std::numeric_limits<int>::max(), v0 = std::numeric_limits<int>::max(), u1 = -1, v1 = -1;
@@ -156,11 +154,7 @@ scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& s
       s.v1 = std::max(s.v1, v + 1);
       const double z = depth[u];
       const Vector3d X(z * (u + 0.5 - camera.cx) / camera.f_px, z * yn, z);
-      const double height = up.dot(X) + g.d, forward = fwd.dot(X), lateral = right.dot(X);
-      if (forward < 0 || forward > voi.forward_m || std::abs(lateral) > voi.half_width_m ||
-          height < -voi.down_m || height > voi.up_m) {
-        continue;
-      }
+      if (!inside.contains(X.x(), X.y(), X.z())) continue;
       ++s.voi_pixels;
       s.lo = s.lo.cwiseMin(X), s.hi = s.hi.cwiseMax(X);
       s.nearest = std::min(s.nearest, X.norm());
