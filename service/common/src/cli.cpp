@@ -1,6 +1,7 @@
 #include "sov/common/cli.h"
 
 #include <charconv>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -11,6 +12,14 @@ std::optional<std::int64_t> parse_int64(std::string_view text) {
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (text.empty() || ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
+std::optional<double> parse_double(std::string_view text) {
+  double v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
@@ -133,6 +142,20 @@ Result<std::optional<std::int64_t>> Parser::int_value(std::string_view name, std
                                                     std::to_string(hi) + ", got '" + *v + "'");
   }
   return std::optional<std::int64_t>(*n);
+}
+
+Result<std::optional<double>> Parser::double_value(std::string_view name, double lo, double hi) const {
+  auto v = value(name);
+  if (!v) return std::optional<double>();
+  auto x = parse_double(*v);
+  if (!x || *x < lo || *x > hi) {
+    std::ostringstream range;
+    range << lo << ".." << hi;
+    return make_error(
+        ErrorCode::kInvalidInput,
+        program_ + ": " + std::string(name) + " must be a number in " + range.str() + ", got '" + *v + "'");
+  }
+  return std::optional<double>(*x);
 }
 
 }  // namespace sov::cli

@@ -41,6 +41,8 @@ class Parser {
   /// The flag's value as an integer in [lo, hi]; an error names the flag when it is not one.
   Result<std::optional<std::int64_t>> int_value(std::string_view name, std::int64_t lo,
                                                 std::int64_t hi) const;
+  /// The flag's value as a finite decimal number in [lo, hi]; an error names the flag otherwise.
+  Result<std::optional<double>> double_value(std::string_view name, double lo, double hi) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
 
  private:
@@ -62,5 +64,7 @@ class Parser {
 
 /// Parses a whole decimal integer; nullopt on anything else.
 std::optional<std::int64_t> parse_int64(std::string_view text);
+/// Parses a whole finite decimal number (no inf, no nan); nullopt on anything else.
+std::optional<double> parse_double(std::string_view text);
 
 }  // namespace sov::cli
