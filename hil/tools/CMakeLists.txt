@@ -19,3 +19,6 @@ sov_add_executable(sov-bench-egomotion
 sov_add_executable(sov-eval-fusion
   SOURCES sov_eval_fusion_main.cpp
   DEPS sov_fusion sov_pipeline sov_eval sov_sim sov_recording sov_common)
+sov_add_executable(sov-eval-footprint
+  SOURCES sov_eval_footprint_main.cpp
+  DEPS sov_pipeline sov_eval sov_scene sov_recording sov_common OpenCV::core)

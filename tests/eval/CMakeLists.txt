@@ -1,1 +1,7 @@
 sov_add_test(disparity_metrics_test SOURCES disparity_metrics_test.cpp DEPS sov_eval)
+# Footprint metrics on hand-made grids and planes, and sov-eval-footprint on a synthetic recording.
+sov_add_test(footprint_metrics_test
+  SOURCES footprint_metrics_test.cpp footprint_tool_test.cpp
+  DEPS sov_eval sov_recording OpenCV::imgproc)
+target_include_directories(footprint_metrics_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+add_dependencies(footprint_metrics_test sov-eval-footprint)
