@@ -201,6 +201,11 @@ int main(int argc, char** argv) {
     fig.gt_cells = cv::countNonZero(gt_occupied);
     const cv::Mat& disparity = out.disparity.disparity;
     if (!out.labels.empty() && !disparity.empty()) {
+      if (out.labels.size() != gt_u16->size() || disparity.size() != gt_u16->size() ||
+          out.labels.type() != CV_16UC1) {
+        return fail("frame " + std::to_string(i) +
+                    ": the pipeline's labels or disparity are not of the input size");
+      }
       const cv::Mat objects_mask = eval::object_label_mask(out.labels);
       const cv::Mat on_gt_mask = objects_mask & (gt_disparity > 0);
       const pipeline::RectifiedGeometry& g = out.disparity.geometry;
