@@ -22,3 +22,6 @@ sov_add_executable(sov-eval-fusion
 sov_add_executable(sov-eval-scene
   SOURCES sov_eval_scene_main.cpp
   DEPS sov_eval sov_sim sov_scene sov_recording sov_common OpenCV::imgcodecs)
+sov_add_executable(sov-eval-footprint
+  SOURCES sov_eval_footprint_main.cpp
+  DEPS sov_pipeline sov_eval sov_scene sov_recording sov_common OpenCV::core)
