@@ -48,7 +48,8 @@ TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
     ASSERT_TRUE(f.ok()) << f.error().message;
     EXPECT_EQ(f->frame, static_cast<std::int64_t>(i));
     EXPECT_EQ(f->t, 1'000'000'000LL + static_cast<std::int64_t>(i) * 66'666'667LL);
-    ASSERT_EQ(f->stages_ms.size(), 5u);
+    ASSERT_EQ(f->stages_ms.size(), 6u);
+    EXPECT_EQ(f->stages_ms[5].first, "segmentation");
     EXPECT_EQ(f->stages_ms[1].first, "disparity");
     EXPECT_GT(f->stages_ms[1].second, 0.0);
     const cv::Mat d =
@@ -61,6 +62,40 @@ TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
     EXPECT_NEAR(cv::mean(d, valid)[0] / 256.0, 4.0, 0.25);
   }
   EXPECT_FALSE(fs::exists(tmp / "scene.jsonl.partial")) << "no temporary file is left behind";
+}
+
+TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
+  TempDir tmp;
+  const auto sim = test::run_command((test::bin_dir() / "sov-sim").string() +
+                                         " --scenario boxes_and_poles --seed 3 --frames 3 --width 320 --height 180"
+                                         " --out " + (tmp / "rec").string(),
+                                     tmp.path());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const auto r = test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
+                                       (tmp / "scene.jsonl").string() + " --labels-dir " + (tmp / "labels").string(),
+                                   tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(tmp / "scene.jsonl");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(files_in(tmp / "labels"), 3u);
+  for (const std::string& line : lines) {
+    auto f = scene::parse_scene_frame(line);
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    ASSERT_TRUE(f->ground.has_value()) << "the simulated ground is found on every frame";
+    EXPECT_NEAR(f->ground->camera_height_m, 1.6, 0.1);
+    const cv::Mat labels =
+        cv::imread((tmp / "labels" / (std::to_string(f->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(labels.type(), CV_16UC1);
+    EXPECT_EQ(labels.size(), cv::Size(320, 180));
+    const cv::Mat truth = cv::imread((tmp / "rec" / "gt" / "labels" / (std::to_string(f->t) + ".png")).string(),
+                                     cv::IMREAD_UNCHANGED);
+    // The bottom rows see the ground within 5 m: most of them are labelled ground, where the truth
+    // says ground.
+    const cv::Rect bottom(0, 150, 320, 30);
+    const cv::Mat ours = labels(bottom) == 65535, theirs = truth(bottom) == 65535;
+    EXPECT_GT(cv::countNonZero(ours & theirs), 0.8 * cv::countNonZero(theirs));
+    EXPECT_LT(cv::countNonZero(ours & ~theirs), 0.1 * cv::countNonZero(theirs));
+  }
 }
 
 TEST(SovdReplay, MaxFramesStopsEarly) {
