@@ -138,11 +138,7 @@ int main(int argc, char** argv) {
   if (!rec) return fail(rec.error().message);
 
   pipeline::PipelineConfig config;
-  config.fusion.voi.front_m = static_cast<float>(grid.forward_m);
-  config.fusion.voi.left_m = static_cast<float>(grid.half_width_m);
-  config.fusion.voi.right_m = static_cast<float>(grid.half_width_m);
-  config.segmentation.voi.forward_m = static_cast<float>(grid.forward_m);
-  config.segmentation.voi.half_width_m = static_cast<float>(grid.half_width_m);
+  pipeline::set_volume_of_interest(config, static_cast<float>(grid.forward_m), static_cast<float>(grid.half_width_m));
   pipeline::Pipeline pipe(rec->calibration(), config);
   // The geometry of the rectified left image gt/disparity lives in: the pipeline's own.
   const pipeline::RectifiedGeometry gt_geometry = pipeline::RectifyStage(rec->calibration(), 1e9).geometry();

@@ -2,6 +2,14 @@
 
 namespace sov::pipeline {
 
+void set_volume_of_interest(PipelineConfig& config, float forward_m, float half_width_m) {
+  config.fusion.voi.front_m = forward_m;
+  config.fusion.voi.left_m = half_width_m;
+  config.fusion.voi.right_m = half_width_m;
+  config.segmentation.voi.forward_m = forward_m;
+  config.segmentation.voi.half_width_m = half_width_m;
+}
+
 Pipeline::Pipeline(const recording::StereoCalibration& calib, const PipelineConfig& config)
     : rectify_(std::make_unique<RectifyStage>(calib, config.rectify_budget_ms)),
       disparity_(std::make_unique<DisparityStage>(config.disparity, config.disparity_budget_ms)),

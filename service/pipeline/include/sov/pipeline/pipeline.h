@@ -37,6 +37,11 @@ struct PipelineConfig {
   segmentation::SegmentationConfig segmentation;
 };
 
+/// \brief Sets the volume of interest of every stage that has one: the fusion's camera-frame box
+/// and the segmentation's heading-frame volume (5 m ahead and 2.5 m to each side by default; 10 m
+/// is the other common setting).
+void set_volume_of_interest(PipelineConfig& config, float forward_m, float half_width_m);
+
 /// \brief What one frame produced.
 struct PipelineOutput {
   scene::SceneFrame scene;
