@@ -301,7 +301,9 @@ int main(int argc, char** argv) {
   eval::ObstacleScore obstacles;
   eval::IdentityTracker identity;
   eval::NegativeScore negatives;
-  eval::FreeSpaceScore free_space;
+  // Free space scored twice: with the negative obstacles of the issue (pits deeper than 0.2 m) as
+  // blockers, and with every pit blocking, as gt/objects.jsonl's free_space is written.
+  eval::FreeSpaceScore free_space, free_space_all_pits;
   const eval::MatchRule obstacle_rule;
   const eval::MatchRule negative_rule = eval::negative_match_rule();
 
@@ -363,11 +365,17 @@ int main(int argc, char** argv) {
             "--scenario/--seed do not reproduce REC's ground truth (gt/poses.csv, gt/objects.jsonl line " +
             std::to_string(lf.index + 1) + ")");
       }
+      double true_depth_hazards = 0;
       if (ours.free_space) {
         true_depth =
             sim::true_corridor_depth(snapshot, T_world_cam0, ours.free_space->azimuth_deg, kCorridorWidthM);
+        true_depth_hazards = sim::true_corridor_depth(snapshot, T_world_cam0, ours.free_space->azimuth_deg,
+                                                      kCorridorWidthM, {}, kMinNegativeDepthM);
       }
-      free_space.add(ours.free_space, gt.free_space, true_depth);
+      sim::FreeSpaceOptions hazards;
+      hazards.min_pit_depth_m = kMinNegativeDepthM;
+      free_space.add(ours.free_space, sim::true_free_space(snapshot, T_world_cam0, {}, hazards), true_depth_hazards);
+      free_space_all_pits.add(ours.free_space, gt.free_space, true_depth);
     }
     for (const auto& [stage, ms] : ours.stages_ms) {
       if (stage == "segmentation") stage_ms.push_back(ms);
@@ -454,8 +462,12 @@ int main(int argc, char** argv) {
         lo, negatives.first_detection_m.size(), negatives.seen.size());
   }
   if (setup) {
+    std::printf("free_space.blockers: standing and hanging obstacles, pits deeper than %.2f m\n", kMinNegativeDepthM);
     std::printf("free_space.success: %.2f %% (%lld of %lld frames; issue >= 95 %%)\n",
                 100.0 * free_space.success.value(), free_space.success.k, free_space.success.n);
+    std::printf("free_space.success_all_pits: %.2f %% (%lld of %lld frames; every pit blocks, as gt/objects.jsonl)\n",
+                100.0 * free_space_all_pits.success.value(), free_space_all_pits.success.k,
+                free_space_all_pits.success.n);
     std::printf("free_space.azimuth_error_deg: mean %.2f (over %lld frames with both directions)\n",
                 free_space.mean_abs_azimuth_error_deg(), free_space.azimuth_frames);
   } else {

@@ -75,13 +75,13 @@ struct CorridorGeometry {
 };
 
 CorridorGeometry corridor_geometry(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
-                                   const VolumeOfInterest& voi) {
+                                   const VolumeOfInterest& voi, double min_pit_depth_m) {
   CorridorGeometry g;
   for (const PlacedPrimitive& pp : snapshot.prims) {
     Vector3d lo, hi;
     pp.prim.bounds(&lo, &hi);
-    const bool blocks =
-        pp.prim.kind == PrimitiveKind::kPit || (hi.z() > kMinBlockerHeightM && lo.z() < voi.up_m);
+    const bool blocks = pp.prim.kind == PrimitiveKind::kPit ? -lo.z() >= min_pit_depth_m
+                                                            : (hi.z() > kMinBlockerHeightM && lo.z() < voi.up_m);
     if (blocks) g.blockers.push_back({lo.head<2>(), hi.head<2>()});
   }
   g.foot = T_world_cam.translation().head<2>();
@@ -94,8 +94,9 @@ CorridorGeometry corridor_geometry(const SceneSnapshot& snapshot, const Eigen::I
 }  // namespace
 
 double true_corridor_depth(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
-                           double azimuth_deg, double width_m, const VolumeOfInterest& voi) {
-  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi);
+                           double azimuth_deg, double width_m, const VolumeOfInterest& voi,
+                           double min_pit_depth_m) {
+  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi, min_pit_depth_m);
   return corridor_depth(g.blockers, g.foot, g.direction(azimuth_deg), width_m, voi.forward_m);
 }
 
@@ -103,7 +104,7 @@ std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
                                                 const Eigen::Isometry3d& T_world_cam,
                                                 const VolumeOfInterest& voi,
                                                 const FreeSpaceOptions& options) {
-  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi);
+  const CorridorGeometry g = corridor_geometry(snapshot, T_world_cam, voi, options.min_pit_depth_m);
   // Azimuths by increasing |a| (0, -1, +1, -2, ...): the first strictly deeper one wins.
   double best_az = 0, best_depth = -1;
   const int steps = static_cast<int>(std::floor(options.max_azimuth_deg / options.step_deg + 1e-9));

@@ -38,6 +38,9 @@ struct FreeSpaceOptions {
   double max_width_m = 5.0;
   double max_azimuth_deg = 40;  ///< inside the 84.9 deg field of view
   double step_deg = 1.0;
+  /// Pits shallower than this do not block (0: every pit blocks, as gt/objects.jsonl is written;
+  /// the evaluation also scores with 0.2 m, the depth from which a pit is a negative obstacle).
+  double min_pit_depth_m = 0.0;
 };
 
 /// \brief The ground plane z = 0 in the camera frame: normal up (towards the camera), d = height.
@@ -59,7 +62,8 @@ std::optional<scene::FreeSpace> true_free_space(const SceneSnapshot& snapshot,
 /// (relative to the heading, + right) from the camera's foot point is free of the blockers
 /// true_free_space uses; 0 when it is blocked at once.
 double true_corridor_depth(const SceneSnapshot& snapshot, const Eigen::Isometry3d& T_world_cam,
-                           double azimuth_deg, double width_m, const VolumeOfInterest& voi = {});
+                           double azimuth_deg, double width_m, const VolumeOfInterest& voi = {},
+                           double min_pit_depth_m = 0.0);
 
 /// \brief The scene frame of cam0's view (see the header comment for what it lists).
 scene::SceneFrame extract_scene_frame(const Scene& scene, const SceneSnapshot& snapshot,
