@@ -1,11 +1,147 @@
 #include "obstacles.h"
 
-namespace sov::segmentation {
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
 
-ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& /*ids*/) {
+#include "object_properties.h"
+#include "region_merge.h"
+#include "sov/scene/labels.h"
+#include "wall_planes.h"
+
+namespace sov::segmentation {
+namespace {
+
+/// The previous object label a point carried (its label at pixel_prev), 0 none.
+int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
+  if (previous == nullptr || previous->empty() || p.pixel_prev.x < 0 || p.pixel_prev.y < 0) return 0;
+  const int u = static_cast<int>(p.pixel_prev.x + 0.5f), v = static_cast<int>(p.pixel_prev.y + 0.5f);
+  if (u >= previous->cols || v >= previous->rows) return 0;
+  const std::uint16_t label = previous->at<std::uint16_t>(v, u);
+  return label == scene::kLabelGround ? 0 : label;
+}
+
+/// The dominant previous label of a region's points and its count.
+std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::vector<int>& members) {
+  std::vector<std::pair<int, int>> votes;  // (label, count): a region has few
+  for (int i : members) {
+    const int label = previous_label(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+    if (label == 0) continue;
+    auto it = std::find_if(votes.begin(), votes.end(), [&](const auto& v) { return v.first == label; });
+    if (it == votes.end()) {
+      votes.emplace_back(label, 1);
+    } else {
+      ++it->second;
+    }
+  }
+  std::pair<int, int> best{0, 0};
+  for (const auto& v : votes) {
+    if (v.second > best.second) best = v;
+  }
+  return best;
+}
+
+}  // namespace
+
+ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
+    : config_(config),
+      voi_(voi),
+      tracker_(config),
+      print_timing_(std::getenv("SOV_OBSTACLES_TIMING") != nullptr) {}
+
+void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
+                             int region_count, std::vector<int>& point_region) {
+  if (ctx.superpixels.empty() || ctx.superpixel_count <= 0 || region_count <= 0) return;
+  const auto& pts = *ctx.points;
+  const auto sp_count = static_cast<std::size_t>(ctx.superpixel_count);
+  const auto r_count = static_cast<std::size_t>(region_count);
+  std::vector<int> counts(sp_count * r_count, 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (point_region[i] < 0) continue;
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    ++counts[sp * r_count + static_cast<std::size_t>(point_region[i])];
+  }
+  std::vector<int> dominant(sp_count, -1);
+  for (std::size_t sp = 0; sp < sp_count; ++sp) {
+    int best = 0;
+    for (std::size_t r = 0; r < r_count; ++r) {
+      if (counts[sp * r_count + r] > best) {
+        best = counts[sp * r_count + r];
+        dominant[sp] = static_cast<int>(r);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (selected[i] == 0) continue;
+    const int d = dominant[static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel))];
+    if (d >= 0) point_region[i] = d;
+  }
+}
+
+ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& ids) {
+  const auto start = std::chrono::steady_clock::now();
   ObstacleResult out;
-  out.point_object.assign(ctx.points ? ctx.points->size() : 0, 0);
-  return out;  // TODO(obstacles helper): the U-disparity segmentation
+  const std::size_t n = ctx.points ? ctx.points->size() : 0;
+  out.point_object.assign(n, 0);
+  if (n == 0 || !(ctx.geometry.f_px > 0) || !(ctx.geometry.baseline_m > 0)) {
+    (void)tracker_.assign({}, ctx.T_curr_prev, ids);
+    return out;
+  }
+  const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config_, voi_);
+  // Walls first; the rest through the U-disparity; the walls' points as regions of their own.
+  const WallPoints walls = extract_walls(ctx, selected, config_);
+  std::vector<std::uint8_t> rest = selected;
+  for (std::size_t i = 0; i < n; ++i) rest[i] = walls.point_wall[i] < 0 ? rest[i] : 0;
+  UDisparityRegions regions = u_disparity_.segment(ctx, rest, config_);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (walls.point_wall[i] >= 0) regions.point_region[i] = regions.count + walls.point_wall[i];
+  }
+  regions.count += walls.count;
+  regions.region_hanging.resize(static_cast<std::size_t>(regions.count), 0);
+  regions.region_wall.resize(static_cast<std::size_t>(regions.count), 1);
+  const auto t_histogram = std::chrono::steady_clock::now();
+  const int raw_regions = regions.count;
+  merge_close_regions(ctx, config_, regions);
+  const auto t_merge = std::chrono::steady_clock::now();
+  if (config_.superpixel_refine) refine_over_superpixels(ctx, selected, regions.count, regions.point_region);
+  const auto t_refine = std::chrono::steady_clock::now();
+
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (regions.point_region[i] >= 0) {
+      members[static_cast<std::size_t>(regions.point_region[i])].push_back(static_cast<int>(i));
+    }
+  }
+  std::vector<TrackCandidate> candidates;
+  std::vector<std::size_t> kept;
+  for (std::size_t r = 0; r < members.size(); ++r) {
+    if (static_cast<int>(members[r].size()) < config_.min_points) continue;
+    scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
+    TrackCandidate c;
+    c.points = static_cast<int>(members[r].size());
+    std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);
+    c.box = box_of(o);
+    candidates.push_back(c);
+    out.objects.push_back(o);
+    kept.push_back(r);
+  }
+  const std::vector<int> object_ids = tracker_.assign(candidates, ctx.T_curr_prev, ids);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    out.objects[k].id = object_ids[k];
+    for (int i : members[kept[k]]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
+  }
+  if (print_timing_) {
+    const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const auto end = std::chrono::steady_clock::now();
+    std::fprintf(
+        stderr,
+        "obstacles: %.3f ms (histogram %.3f, merge %.3f, superpixels %.3f, objects %.3f), %zu points, "
+        "%d regions, %zu objects\n",
+        ms(start, end), ms(start, t_histogram), ms(t_histogram, t_merge), ms(t_merge, t_refine),
+        ms(t_refine, end), n, raw_regions, out.objects.size());
+  }
+  return out;
 }
 
 }  // namespace sov::segmentation

@@ -1,15 +1,18 @@
 #pragma once
 // Obstacles from the U-disparity histogram of the non-ground confident and dynamic points (the
-// paper's section 3.3): occupancy, dilation and erosion, connected components, merging of regions
-// close in all three directions, identifiers transferred to the points and refined over the
-// superpixels, object properties and classes (wall, head height, dynamic), identifiers kept
-// across frames through the labels the points carried in the previous frame.
+// paper's section 3.3): occupancy, dilation and erosion, connected components (u_disparity.h),
+// merging of regions close in all three directions (region_merge.h), identifiers transferred to
+// the points and refined over the superpixels, object properties and classes (wall, head height,
+// dynamic; object_properties.h), identifiers kept across frames through the labels the points
+// carried in the previous frame (object_tracker.h).
 
 #include <vector>
 
 #include "context.h"
+#include "object_tracker.h"
 #include "sov/scene/scene_frame.h"
 #include "sov/segmentation/segmentation_config.h"
+#include "u_disparity.h"
 
 namespace sov::segmentation {
 
@@ -20,12 +23,21 @@ struct ObstacleResult {
 
 class ObstacleSegmenter {
  public:
-  ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi) : config_(config), voi_(voi) {}
+  ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi);
   ObstacleResult process(const FrameContext& ctx, IdAllocator& ids);
 
  private:
   ObstacleConfig config_;
   SceneVolume voi_;
+  UDisparity u_disparity_;
+  ObjectTracker tracker_;
+  bool print_timing_ = false;  ///< SOV_OBSTACLES_TIMING set: the part's time a frame on stderr
+  std::vector<float> scratch_;
 };
+
+/// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every
+/// selected point on it takes that region. No-op without superpixels.
+void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
+                             int region_count, std::vector<int>& point_region);
 
 }  // namespace sov::segmentation

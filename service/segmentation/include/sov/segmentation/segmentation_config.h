@@ -63,6 +63,8 @@ struct NegativeConfig {
 };
 
 struct ObstacleConfig {
+  /// Points up to this above the ground are left out of the U-disparity (the ground's tolerance).
+  float min_height_m = 0.15f;
   /// U-disparity: image columns per bin, and disparity bin size (px at input resolution).
   int columns_per_bin = 4;
   float disparity_bin_px = 1.0f;
@@ -74,18 +76,35 @@ struct ObstacleConfig {
   /// every direction (the paper's deliberate under-segmentation: a far cluster is one obstacle).
   float merge_gap_m = 0.10f;
   float merge_gap_per_m = 0.06f;
+  /// Each superpixel takes the dominant id of its obstacle points (the paper's refinement).
+  bool superpixel_refine = true;
   /// An object needs this many points.
   int min_points = 40;
+  /// Centre and size from the points' extent between these percentiles (a stray point does not
+  /// inflate the box); distance from the nearest points at this percentile.
+  float extent_percentile = 0.01f;
+  float distance_percentile = 0.02f;
   /// Lower edge above the ground at which a white cane passes under an object.
   float head_height_lower_m = 0.9f;
   /// A wall: its best-fit plane within this of vertical, at least this wide and this tall.
   float wall_max_tilt_deg = 20.0f;
   float wall_min_width_m = 1.5f;
   float wall_min_height_m = 1.0f;
+  /// ... and flat: the points' RMS distance to that plane at most this (a cluster is no wall).
+  float wall_max_thickness_m = 0.15f;
+  /// Points within this of a wall's plane are the wall's (wall_planes.h): the strip of a box
+  /// standing against it goes with the wall.
+  float wall_inlier_m = 0.10f;
   /// Dynamic when at least this share of the object's points are dynamic.
   float dynamic_share = 0.3f;
   /// An object keeps the previous id most of its points had when at least this share had one.
   float id_vote = 0.3f;
+  /// Otherwise it takes the id of a previous object (moved by the camera's motion) whose 3-D box
+  /// overlaps its box or whose centre is within this (m): the dynamic points of people are
+  /// re-created every frame and carry no previous label.
+  float track_match_distance_m = 0.5f;
+  /// Frames an object may go undetected and still give its id back when it is found again.
+  int track_max_missed_frames = 5;
 };
 
 struct FreeSpaceConfig {

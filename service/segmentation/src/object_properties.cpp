@@ -1,0 +1,115 @@
+#include "object_properties.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+
+namespace sov::segmentation {
+namespace {
+
+/// The values at the low and high quantile q and 1 - q of `v` (reordered), nearest rank.
+std::pair<float, float> quantile_range(std::vector<float>& v, float q) {
+  const std::size_t n = v.size();
+  const auto lo = static_cast<std::size_t>(std::floor(q * static_cast<float>(n - 1)));
+  const auto hi = static_cast<std::size_t>(std::ceil((1.0f - q) * static_cast<float>(n - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const float a = v[lo];
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(hi), v.end());
+  return {a, v[hi]};
+}
+
+float quantile(std::vector<float>& v, float q) {
+  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<float>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+/// Wall: the best-fit plane of the points within wall_max_tilt_deg of vertical (its normal
+/// horizontal), the points' extent along it at least wall_min_width_m horizontally and
+/// wall_min_height_m vertically, their RMS distance to it at most wall_max_thickness_m.
+bool is_wall(const FrameContext& ctx, const std::vector<int>& members, const ObstacleConfig& config,
+             std::vector<float>& scratch) {
+  const auto& pts = *ctx.points;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : members) mean += pts[static_cast<std::size_t>(i)].p_cam.cast<double>();
+  mean /= static_cast<double>(members.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : members) {
+    const Eigen::Vector3d d = pts[static_cast<std::size_t>(i)].p_cam.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(members.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d normal = eig.eigenvectors().col(0);  // smallest eigenvalue
+  const Eigen::Vector3d up = ctx.ground ? ctx.ground->up : Eigen::Vector3d(0, -1, 0);
+  if (std::abs(normal.dot(up)) > std::sin(config.wall_max_tilt_deg * std::numbers::pi / 180.0)) return false;
+  if (std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > config.wall_max_thickness_m) return false;
+  const Eigen::Vector3f along = up.cross(normal).normalized().cast<float>();
+  const Eigen::Vector3f upf = up.cast<float>();
+  scratch.clear();
+  for (int i : members) scratch.push_back(along.dot(pts[static_cast<std::size_t>(i)].p_cam));
+  const auto [w0, w1] = quantile_range(scratch, config.extent_percentile);
+  if (w1 - w0 < config.wall_min_width_m) return false;
+  scratch.clear();
+  for (int i : members) scratch.push_back(upf.dot(pts[static_cast<std::size_t>(i)].p_cam));
+  const auto [h0, h1] = quantile_range(scratch, config.extent_percentile);
+  return h1 - h0 >= config.wall_min_height_m;
+}
+
+}  // namespace
+
+scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
+                                      const ObstacleConfig& config, std::vector<float>& scratch) {
+  scene::SceneObject o;
+  if (members.empty()) return o;
+  const auto& pts = *ctx.points;
+  // Image box of the blocks the points stand for (paint_point's 2 px block: pixel - 1 .. pixel).
+  int u0 = ctx.geometry.size.width, v0 = ctx.geometry.size.height, u1 = 0, v1 = 0;
+  std::size_t dynamic = 0;
+  for (int i : members) {
+    const fusion::SegmentationPoint& p = pts[static_cast<std::size_t>(i)];
+    u0 = std::min(u0, p.pixel.x - 1);
+    v0 = std::min(v0, p.pixel.y - 1);
+    u1 = std::max(u1, p.pixel.x + 1);
+    v1 = std::max(v1, p.pixel.y + 1);
+    dynamic += p.dynamic ? 1 : 0;
+  }
+  o.bbox[0] = std::max(0, u0);
+  o.bbox[1] = std::max(0, v0);
+  o.bbox[2] = std::min(ctx.geometry.size.width, u1);
+  o.bbox[3] = std::min(ctx.geometry.size.height, v1);
+  for (int k = 0; k < 3; ++k) {
+    scratch.clear();
+    for (int i : members) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam[k]);
+    const auto [lo, hi] = quantile_range(scratch, config.extent_percentile);
+    o.center[k] = 0.5 * (lo + hi);
+    o.size[k] = hi - lo;
+  }
+  scratch.clear();
+  for (int i : members) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam.norm());
+  o.distance_m = quantile(scratch, config.distance_percentile);
+  o.azimuth_deg = scene::azimuth_deg_of(o.center[0], o.center[2]);
+  o.dynamic = static_cast<float>(dynamic) >= config.dynamic_share * static_cast<float>(members.size());
+  if (ctx.ground && ctx.height.size() == pts.size()) {
+    scratch.clear();
+    for (int i : members) scratch.push_back(ctx.height[static_cast<std::size_t>(i)]);
+    o.head_height = quantile(scratch, config.extent_percentile) >= config.head_height_lower_m;
+  }
+  o.object_class =
+      is_wall(ctx, members, config, scratch) ? scene::ObjectClass::kWall : scene::ObjectClass::kObstacle;
+  return o;
+}
+
+ObjectBox box_of(const scene::SceneObject& object) {
+  ObjectBox b;
+  for (int k = 0; k < 3; ++k) {
+    b.lo[k] = static_cast<float>(object.center[k] - 0.5 * object.size[k]);
+    b.hi[k] = static_cast<float>(object.center[k] + 0.5 * object.size[k]);
+  }
+  return b;
+}
+
+}  // namespace sov::segmentation

@@ -1,0 +1,97 @@
+#include "object_tracker.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace sov::segmentation {
+namespace {
+
+constexpr float kMinTrackIou = 0.1f;
+
+/// The axis-aligned box around `b` moved by T.
+ObjectBox moved_box(const ObjectBox& b, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  const Eigen::Vector3f c = R * (0.5f * (b.lo + b.hi)) + T.translation().cast<float>();
+  const Eigen::Vector3f half = R.cwiseAbs() * (0.5f * (b.hi - b.lo));
+  return {c - half, c + half};
+}
+
+}  // namespace
+
+float box_iou_3d(const ObjectBox& a, const ObjectBox& b) {
+  const Eigen::Vector3f lo = a.lo.cwiseMax(b.lo), hi = a.hi.cwiseMin(b.hi);
+  if ((hi.array() <= lo.array()).any()) return 0.0f;
+  const float inter = (hi - lo).prod();
+  const float va = (a.hi - a.lo).prod(), vb = (b.hi - b.lo).prod();
+  return inter / std::max(1e-9f, va + vb - inter);
+}
+
+std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candidates,
+                                       const Eigen::Isometry3d& T_curr_prev, IdAllocator& ids) {
+  for (Track& t : tracks_) t.box = moved_box(t.box, T_curr_prev);
+  std::vector<int> out(candidates.size(), 0);
+  std::vector<std::uint8_t> track_used(tracks_.size(), 0);
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return candidates[a].points > candidates[b].points; });
+  // 1. The labels the points carried, larger regions first.
+  for (std::size_t k : order) {
+    const TrackCandidate& c = candidates[k];
+    if (c.previous_id <= 0 ||
+        static_cast<float>(c.previous_votes) < config_.id_vote * static_cast<float>(c.points)) {
+      continue;
+    }
+    for (std::size_t t = 0; t < tracks_.size(); ++t) {
+      if (tracks_[t].id == c.previous_id && track_used[t] == 0) {
+        track_used[t] = 1;
+        out[k] = c.previous_id;
+        break;
+      }
+    }
+  }
+  // 2. The previous objects by 3-D overlap, else by the nearest centre.
+  for (std::size_t k : order) {
+    if (out[k] != 0) continue;
+    const ObjectBox& b = candidates[k].box;
+    const Eigen::Vector3f centre = 0.5f * (b.lo + b.hi);
+    int best = -1;
+    float best_iou = kMinTrackIou, best_dist = config_.track_match_distance_m;
+    bool by_overlap = false;
+    for (std::size_t t = 0; t < tracks_.size(); ++t) {
+      if (track_used[t] != 0) continue;
+      const float iou = box_iou_3d(b, tracks_[t].box);
+      if (iou >= best_iou) {
+        best_iou = iou;
+        best = static_cast<int>(t);
+        by_overlap = true;
+        continue;
+      }
+      if (by_overlap) continue;
+      const float dist = (centre - 0.5f * (tracks_[t].box.lo + tracks_[t].box.hi)).norm();
+      if (dist < best_dist) {
+        best_dist = dist;
+        best = static_cast<int>(t);
+      }
+    }
+    if (best >= 0) {
+      track_used[static_cast<std::size_t>(best)] = 1;
+      out[k] = tracks_[static_cast<std::size_t>(best)].id;
+    }
+  }
+  // 3. New ids; then this frame's objects, with the recently missed ones kept for a while.
+  std::vector<Track> next;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (out[k] == 0) out[k] = ids.next();
+    next.push_back({out[k], candidates[k].box, 0});
+  }
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    if (track_used[t] == 0 && tracks_[t].missed < config_.track_max_missed_frames) {
+      next.push_back({tracks_[t].id, tracks_[t].box, tracks_[t].missed + 1});
+    }
+  }
+  tracks_ = std::move(next);
+  return out;
+}
+
+}  // namespace sov::segmentation

@@ -1,0 +1,47 @@
+#pragma once
+// Stable object identifiers across frames. A region keeps the previous id most of its points
+// carried (their label in the previous frame's label image, read at pixel_prev) when at least
+// id_vote of its points had it and no larger region took it this frame; otherwise the id of a
+// previous object, moved by the camera's motion, whose 3-D box overlaps its box or whose centre is
+// near (people: their dynamic points are re-created every frame and carry no previous label);
+// otherwise a new id.
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "context.h"
+#include "object_properties.h"
+#include "sov/segmentation/segmentation_config.h"
+
+namespace sov::segmentation {
+
+/// \brief A region of this frame as the tracker sees it.
+struct TrackCandidate {
+  int points = 0;
+  int previous_id = 0;     ///< the dominant previous object label among its points, 0 none
+  int previous_votes = 0;  ///< its points that carried previous_id
+  ObjectBox box;           ///< camera frame, this frame
+};
+
+class ObjectTracker {
+ public:
+  explicit ObjectTracker(const ObstacleConfig& config) : config_(config) {}
+  /// One id per candidate; remembers the candidates as this frame's objects.
+  std::vector<int> assign(const std::vector<TrackCandidate>& candidates, const Eigen::Isometry3d& T_curr_prev,
+                          IdAllocator& ids);
+
+ private:
+  struct Track {
+    int id = 0;
+    ObjectBox box;
+    int missed = 0;  ///< frames since it was last detected
+  };
+  ObstacleConfig config_;
+  std::vector<Track> tracks_;
+};
+
+/// IoU of two axis-aligned 3-D boxes.
+float box_iou_3d(const ObjectBox& a, const ObjectBox& b);
+
+}  // namespace sov::segmentation

@@ -1,0 +1,144 @@
+#include "u_disparity.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sov::segmentation {
+namespace {
+
+constexpr double kMinDepthM = 0.25;         // nearer points fall in the last disparity bin
+constexpr double kFartherDisparity = 0.85;  // the background is this much farther (disparity ratio)
+
+/// Dilation then erosion of a CV_8U occupancy, in place.
+void close_occupancy(cv::Mat& occupancy, int dilate, int erode) {
+  if (dilate > 1)
+    cv::dilate(occupancy, occupancy, cv::getStructuringElement(cv::MORPH_RECT, {dilate, dilate}));
+  if (erode > 1) cv::erode(occupancy, occupancy, cv::getStructuringElement(cv::MORPH_RECT, {erode, erode}));
+}
+
+/// Does the disparity map show something clearly farther than `p` (or nothing) just under its
+/// pixel? Then p is the lower edge of something hanging in front of the background. A surface as
+/// near or nearer under it (a wall seen on below its top, a box in front) hides what is under p.
+bool free_below(const FrameContext& ctx, const fusion::SegmentationPoint& p) {
+  if (ctx.disparity == nullptr || ctx.disparity->empty() || !(p.p_cam.z() > 0)) return true;
+  const cv::Mat& disp = *ctx.disparity;
+  const double d = ctx.geometry.f_px * ctx.geometry.baseline_m / p.p_cam.z();
+  const int u = std::clamp(p.pixel.x, 0, disp.cols - 1);
+  for (int dv : {4, 8, 12, 16, 24}) {  // past the foreground fattening at the edge
+    const int v = p.pixel.y + dv;
+    if (v >= disp.rows) return false;
+    const float below = disp.at<float>(v, u);
+    if (!(below > 0) || below < kFartherDisparity * d) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> select_obstacle_points(const FrameContext& ctx, const ObstacleConfig& config,
+                                                 const SceneVolume& voi) {
+  const std::size_t n = ctx.points != nullptr ? ctx.points->size() : 0;
+  std::vector<std::uint8_t> selected(n, 0);
+  const bool have_height = ctx.ground.has_value() && ctx.height.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i < ctx.is_ground.size() && ctx.is_ground[i] != 0) ||
+        (i < ctx.in_voi.size() && ctx.in_voi[i] == 0)) {
+      continue;
+    }
+    if (have_height && !(ctx.height[i] > config.min_height_m && ctx.height[i] <= voi.up_m)) continue;
+    selected[i] = 1;
+  }
+  return selected;
+}
+
+UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
+                                      const ObstacleConfig& config) {
+  const auto& pts = *ctx.points;
+  const std::size_t n = pts.size();
+  UDisparityRegions out;
+  out.point_region.assign(n, -1);
+  const double f = ctx.geometry.f_px, fb = f * ctx.geometry.baseline_m;
+  const int cpb = std::max(1, config.columns_per_bin);
+  const double bin_px = config.disparity_bin_px > 0 ? config.disparity_bin_px : 1.0;
+  const int width = ctx.geometry.size.width;
+  // Columns of the level heading view: its field of view is the camera's, turned by the pitch and
+  // roll, so it reaches a little beyond the image on both sides.
+  const int margin = width / 4;
+  const int cols = (width + 2 * margin + cpb - 1) / cpb;
+  const int rows = static_cast<int>(std::ceil(fb / kMinDepthM / bin_px)) + 1;
+  if (width <= 0 || !(fb > 0)) return out;
+  count_.create(rows, cols, CV_32S);
+  standing_.create(rows, cols, CV_32S);
+  count_.setTo(0);
+  standing_.setTo(0);
+  cell_.assign(n, -1);
+  lowest_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), -1);
+  const bool have_height = ctx.height.size() == n;
+  Eigen::Vector3f right = Eigen::Vector3f::UnitX(), forward = Eigen::Vector3f::UnitZ();
+  if (ctx.ground) {
+    right = ctx.ground->right.cast<float>();
+    forward = ctx.ground->forward.cast<float>();
+  }
+  const double cx = ctx.geometry.cx + margin;
+  auto* count = count_.ptr<int>();
+  auto* standing = standing_.ptr<int>();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (selected[i] == 0) continue;
+    const float z = forward.dot(pts[i].p_cam);
+    if (!(z > 0)) continue;
+    const double u = cx + f * right.dot(pts[i].p_cam) / z;
+    const int c = std::clamp(static_cast<int>(std::floor(u / cpb)), 0, cols - 1);
+    const int r = std::min(static_cast<int>(fb / z / bin_px), rows - 1);
+    const int k = r * cols + c;
+    cell_[i] = k;
+    ++count[k];
+    if (!have_height || ctx.height[i] < config.head_height_lower_m) ++standing[k];
+    int& low = lowest_[static_cast<std::size_t>(k)];
+    if (have_height && (low < 0 || ctx.height[i] < ctx.height[static_cast<std::size_t>(low)])) {
+      low = static_cast<int>(i);
+    }
+  }
+
+  // Two layers: standing cells (any point below the head-height edge) and hanging cells, those
+  // whose lowest point has the background farther right under it in the image (not a wall's
+  // upper part seen over a box or at the image's edge).
+  const int min_cell = std::max(1, config.min_cell_points);
+  std::vector<std::uint8_t> hanging(static_cast<std::size_t>(rows * cols), 0);
+  for (int k = 0; k < rows * cols; ++k) {
+    if (count[k] < min_cell || standing[k] != 0) continue;
+    const int low = lowest_[static_cast<std::size_t>(k)];
+    hanging[static_cast<std::size_t>(k)] = low >= 0 && free_below(ctx, pts[static_cast<std::size_t>(low)]);
+  }
+  int offset = 0;
+  out.region_hanging.clear();
+  std::vector<int> layer_label[2];
+  for (int layer = 0; layer < 2; ++layer) {
+    occupied_.create(rows, cols, CV_8U);
+    auto* occ = occupied_.ptr<std::uint8_t>();
+    for (int k = 0; k < rows * cols; ++k) {
+      occ[k] = count[k] >= min_cell && (hanging[static_cast<std::size_t>(k)] != 0) == (layer == 1) ? 255 : 0;
+    }
+    close_occupancy(occupied_, config.dilate, config.erode);
+    const int labels = cv::connectedComponents(occupied_, labels_, 8, CV_32S) - 1;
+    const int* lab = labels_.ptr<int>();
+    layer_label[layer].assign(lab, lab + rows * cols);
+    for (int& l : layer_label[layer]) l = l > 0 ? l - 1 + offset : -1;
+    out.region_hanging.insert(out.region_hanging.end(), static_cast<std::size_t>(std::max(0, labels)),
+                              static_cast<std::uint8_t>(layer));
+    offset += std::max(0, labels);
+  }
+  out.count = offset;
+  out.region_wall.assign(static_cast<std::size_t>(offset), 0);
+  // A point takes the label of its cell in the layer of its cell.
+  for (std::size_t i = 0; i < n; ++i) {
+    const int k = cell_[i];
+    if (k < 0) continue;
+    const auto kk = static_cast<std::size_t>(k);
+    out.point_region[i] = layer_label[hanging[kk] != 0 ? 1 : 0][kk];
+  }
+  return out;
+}
+
+}  // namespace sov::segmentation

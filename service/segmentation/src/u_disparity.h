@@ -1,0 +1,43 @@
+#pragma once
+// The U-disparity regions of the obstacle points (the paper's section 3.3): a column histogram of
+// the points' disparities (column / columns_per_bin x disparity / disparity_bin_px), cells under
+// min_cell_points empty, dilation then erosion, connected components. Columns and disparities are
+// those of the level heading view (the camera turned to the heading frame: lateral / forward,
+// f b / forward), so a vertical pole is one column whatever the head's pitch and roll. Cells whose
+// points all hang above head_height_lower_m (signs, branches) with the background farther under
+// them in the image form a layer of their own, so a hanging object never joins the pole or wall it hangs
+// from.
+
+#include <cstdint>
+#include <vector>
+
+#include "context.h"
+#include "sov/segmentation/segmentation_config.h"
+
+namespace sov::segmentation {
+
+/// Obstacle points of a frame: not ground, inside the VOI, min_height_m < height <= voi.up_m.
+std::vector<std::uint8_t> select_obstacle_points(const FrameContext& ctx, const ObstacleConfig& config,
+                                                 const SceneVolume& voi);
+
+struct UDisparityRegions {
+  std::vector<int> point_region;             ///< per point: region 0..count-1, -1 none
+  std::vector<std::uint8_t> region_hanging;  ///< per region: 1 when from the hanging layer
+  std::vector<std::uint8_t> region_wall;     ///< per region: 1 for a wall plane (wall_planes.h)
+  int count = 0;
+};
+
+/// The regions of the selected points (`selected` per point of ctx.points, 1 = an obstacle point).
+/// Scratch images are kept between frames.
+class UDisparity {
+ public:
+  UDisparityRegions segment(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
+                            const ObstacleConfig& config);
+
+ private:
+  std::vector<int> cell_;    ///< per point: cell index, -1 none
+  std::vector<int> lowest_;  ///< per cell: its lowest point, -1 none
+  cv::Mat count_, standing_, occupied_, labels_;
+};
+
+}  // namespace sov::segmentation

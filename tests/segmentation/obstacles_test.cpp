@@ -1,0 +1,213 @@
+// The obstacle segmentation on synthetic segmentation sets: separate boxes, the far cluster that
+// merges and separates when near, a sign hanging from a pole, a wall, ids kept across frames.
+
+#include "obstacles.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "synthetic_scene.h"
+
+namespace sov::segmentation {
+namespace {
+
+using testing::FrontBox;
+using testing::SyntheticScene;
+
+/// The objects sorted by their centre's x (left to right).
+std::vector<scene::SceneObject> by_x(std::vector<scene::SceneObject> objects) {
+  std::sort(objects.begin(), objects.end(),
+            [](const auto& a, const auto& b) { return a.center[0] < b.center[0]; });
+  return objects;
+}
+
+/// The objects a fresh segmenter finds in the scene, left to right.
+std::vector<scene::SceneObject> objects_of(SyntheticScene& scene, const ObstacleConfig& config = {}) {
+  FrameContext ctx = scene.context();
+  ObstacleSegmenter seg(config, SceneVolume{});
+  IdAllocator ids;
+  return by_x(seg.process(ctx, ids).objects);
+}
+
+TEST(Obstacles, TwoBoxesAreTwoObjectsWithTheirCentresAndSizes) {
+  SyntheticScene scene;
+  scene.add({-1.2f, -0.6f, 0.0f, 1.0f, 3.0f});
+  scene.add({0.6f, 1.2f, 0.0f, 0.8f, 3.5f});
+  FrameContext ctx = scene.context();
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  const ObstacleResult r = seg.process(ctx, ids);
+  ASSERT_EQ(r.objects.size(), 2u);
+  const auto objects = by_x(r.objects);
+  // Points up to 0.15 m above the ground are the ground's: the boxes start there.
+  const double cy0 = SyntheticScene::kCameraHeightM - (0.15 + 1.0) / 2,
+               cy1 = SyntheticScene::kCameraHeightM - (0.15 + 0.8) / 2;
+  EXPECT_NEAR(objects[0].center[0], -0.9, 0.03);
+  EXPECT_NEAR(objects[0].center[1], cy0, 0.03);
+  EXPECT_NEAR(objects[0].center[2], 3.0, 1e-3);
+  EXPECT_NEAR(objects[0].size[0], 0.6, 0.05);
+  EXPECT_NEAR(objects[0].size[1], 0.85, 0.05);
+  EXPECT_NEAR(objects[1].center[0], 0.9, 0.03);
+  EXPECT_NEAR(objects[1].center[1], cy1, 0.03);
+  EXPECT_NEAR(objects[1].center[2], 3.5, 1e-3);
+  EXPECT_NEAR(objects[1].size[0], 0.6, 0.05);
+  EXPECT_NEAR(objects[1].size[1], 0.65, 0.05);
+  for (const auto& o : objects) {
+    EXPECT_EQ(o.object_class, scene::ObjectClass::kObstacle);
+    EXPECT_FALSE(o.head_height);
+    EXPECT_FALSE(o.dynamic);
+    EXPECT_NE(o.id, 0);
+  }
+  EXPECT_NE(objects[0].id, objects[1].id);
+  EXPECT_NEAR(objects[0].distance_m, std::hypot(0.6, 3.0), 0.1);
+  EXPECT_NEAR(objects[0].azimuth_deg, scene::azimuth_deg_of(objects[0].center[0], 3.0), 1e-9);
+  // The image box: the pixels of the left box's points, each standing for its 2x2 block.
+  EXPECT_NEAR(objects[0].bbox[0], 640 + 700 * -1.2 / 3.0, 2.5);
+  EXPECT_NEAR(objects[0].bbox[2], 640 + 700 * -0.6 / 3.0, 2.5);
+  EXPECT_NEAR(objects[0].bbox[1], 360 + 700 * (1.6 - 1.0) / 3.0, 2.5);
+  EXPECT_NEAR(objects[0].bbox[3], 360 + 700 * (1.6 - 0.15) / 3.0, 2.5);
+  // Every point of a box carries its object's id, ground points none.
+  for (std::size_t i = 0; i < r.point_object.size(); ++i) {
+    if (ctx.height[i] <= 0.15f) {
+      EXPECT_EQ(r.point_object[i], 0);
+    } else {
+      EXPECT_EQ(r.point_object[i], (*ctx.points)[i].p_cam.x() < 0 ? objects[0].id : objects[1].id);
+    }
+  }
+}
+
+TEST(Obstacles, AFarClusterIsOneObjectAndSeparatesWhenNear) {
+  const ObstacleConfig config;
+  const auto poles_at = [&](float z) {
+    // Two poles 0.3 m apart: under merge_gap_m + merge_gap_per_m * z far away, over it near.
+    SyntheticScene scene;
+    scene.add({-0.4f, -0.25f, 0.0f, 1.5f, z});
+    scene.add({0.05f, 0.2f, 0.0f, 1.5f, z});
+    return objects_of(scene, config);
+  };
+  ASSERT_LT(0.3f, config.merge_gap_m + config.merge_gap_per_m * 4.5f);
+  ASSERT_GT(0.3f, config.merge_gap_m + config.merge_gap_per_m * 1.5f);
+  const auto far = poles_at(4.5f);
+  ASSERT_EQ(far.size(), 1u);
+  EXPECT_NEAR(far[0].size[0], 0.6, 0.05);
+  EXPECT_NEAR(far[0].center[0], -0.1, 0.03);
+  const auto near = poles_at(1.5f);
+  ASSERT_EQ(near.size(), 2u);
+  EXPECT_NEAR(near[0].center[0], -0.325, 0.03);
+  EXPECT_NEAR(near[1].center[0], 0.125, 0.03);
+}
+
+TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
+  SyntheticScene scene;
+  scene.add({1.0f, 1.12f, 0.0f, 2.1f, 3.0f});  // the pole
+  scene.add({0.2f, 1.0f, 1.4f, 1.9f, 2.95f});  // the sign hanging from it over the path
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 0.6, 0.05);
+  EXPECT_NEAR(objects[0].center[1], SyntheticScene::kCameraHeightM - 1.65, 0.05);
+  EXPECT_FALSE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
+}
+
+TEST(Obstacles, AWideTallPlaneIsAWallAndABoxBeforeItAnObstacle) {
+  SyntheticScene scene;
+  scene.add({-2.0f, 1.5f, 0.0f, 2.2f, 4.6f});  // the wall across the path
+  scene.add({-0.3f, 0.3f, 0.0f, 0.9f, 2.0f});  // a box in front of it
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  const auto& wall = objects[0].center[2] > objects[1].center[2] ? objects[0] : objects[1];
+  const auto& box = objects[0].center[2] > objects[1].center[2] ? objects[1] : objects[0];
+  EXPECT_EQ(wall.object_class, scene::ObjectClass::kWall);
+  EXPECT_EQ(box.object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(wall.center[2], 4.6, 1e-3);
+}
+
+TEST(Obstacles, ABoxAgainstAWallAlongThePathIsAnObjectOfItsOwn) {
+  SyntheticScene scene;
+  scene.add_side_wall(1.6f, 1.5f, 6.0f, 0.0f, 2.2f);
+  scene.add({1.0f, 1.55f, 0.0f, 1.0f, 3.0f});  // touching the wall in the U-disparity
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(objects[0].center[2], 3.0, 1e-3);
+  // The box's strip within wall_inlier_m of the wall goes with the wall.
+  EXPECT_NEAR(objects[0].center[0], 0.5 * (1.0 + 1.6 - ObstacleConfig{}.wall_inlier_m), 0.03);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[1].center[0], 1.6, 0.06);
+}
+
+TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {
+  SyntheticScene scene;
+  scene.add({-0.5f, -0.1f, 0.0f, 1.7f, 3.0f, true});
+  scene.add({0.8f, 1.2f, 0.0f, 1.0f, 3.0f});
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_TRUE(objects[0].dynamic);
+  EXPECT_FALSE(objects[1].dynamic);
+}
+
+TEST(Obstacles, IdsStayAcrossFramesThroughThePointsAndForPeopleThroughTheBoxes) {
+  // The camera walks 0.1 m a frame towards a static box and a person walking right.
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  cv::Mat previous_labels;
+  Eigen::Isometry3d T_curr_prev = Eigen::Isometry3d::Identity();
+  T_curr_prev.translation() = Eigen::Vector3d(0, 0, -0.1);
+  int box_id = 0, person_id = 0;
+  for (int frame = 0; frame < 5; ++frame) {
+    SyntheticScene scene;
+    const float step = 0.1f * static_cast<float>(frame);
+    scene.add({0.6f, 1.1f, 0.0f, 0.9f, 4.0f - step});
+    scene.add({-1.2f + step, -0.8f + step, 0.0f, 1.7f, 3.5f - step, true});
+    if (frame == 3) scene.add({-2.0f, -1.6f, 0.0f, 1.0f, 2.0f});  // a new box
+    if (frame > 0) scene.set_previous_pixels(T_curr_prev);
+    FrameContext ctx = scene.context();
+    if (frame > 0) {
+      ctx.T_curr_prev = T_curr_prev;
+      ctx.motion_confidence = 1;
+      ctx.previous_labels = &previous_labels;
+    }
+    const ObstacleResult r = seg.process(ctx, ids);
+    const auto objects = by_x(r.objects);
+    ASSERT_EQ(objects.size(), frame == 3 ? 3u : 2u) << "frame " << frame;
+    const auto& person = objects[objects.size() - 2];
+    const auto& box = objects.back();
+    ASSERT_TRUE(person.dynamic);
+    if (frame == 0) {
+      box_id = box.id;
+      person_id = person.id;
+    }
+    EXPECT_EQ(box.id, box_id) << "frame " << frame;
+    EXPECT_EQ(person.id, person_id) << "frame " << frame;
+    if (frame == 3) {
+      EXPECT_NE(objects[0].id, box_id);
+      EXPECT_NE(objects[0].id, person_id);
+    }
+    previous_labels = scene.labels(r.point_object);
+  }
+}
+
+TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
+  SyntheticScene scene;
+  scene.add({-0.6f, 0.0f, 0.0f, 1.2f, 3.0f});
+  FrameContext ctx = scene.context();
+  // Superpixels of 64x64 px; one region over the box, one stray point in another region.
+  ctx.superpixel_scale = 64;
+  ctx.superpixels = cv::Mat(720 / 64 + 1, 1280 / 64, CV_32S);
+  for (int r = 0; r < ctx.superpixels.rows; ++r)
+    for (int c = 0; c < ctx.superpixels.cols; ++c)
+      ctx.superpixels.at<int>(r, c) = r * ctx.superpixels.cols + c;
+  ctx.superpixel_count = ctx.superpixels.rows * ctx.superpixels.cols;
+  std::vector<std::uint8_t> selected(ctx.points->size(), 1);
+  std::vector<int> point_region(ctx.points->size(), 0);
+  point_region[0] = 1;   // a stray label ...
+  point_region[1] = -1;  // ... and a point without one, both on the box's first superpixel
+  ASSERT_EQ(ctx.superpixel_of((*ctx.points)[0].pixel), ctx.superpixel_of((*ctx.points)[1].pixel));
+  refine_over_superpixels(ctx, selected, 2, point_region);
+  EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
+}
+
+}  // namespace
+}  // namespace sov::segmentation
