@@ -10,6 +10,8 @@
 namespace sov::segmentation {
 namespace {
 
+constexpr std::size_t kMaxStatisticsPoints = 2000;
+
 /// The values at the low and high quantile q and 1 - q of `v` (reordered), nearest rank.
 std::pair<float, float> quantile_range(std::vector<float>& v, float q) {
   const std::size_t n = v.size();
@@ -77,29 +79,34 @@ scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector
     v1 = std::max(v1, p.pixel.y + 1);
     dynamic += p.dynamic ? 1 : 0;
   }
+  // The statistics from an even subsample of a large object's points.
+  const std::size_t stride = std::max<std::size_t>(1, members.size() / kMaxStatisticsPoints);
+  std::vector<int> sampled;
+  sampled.reserve(members.size() / stride + 1);
+  for (std::size_t k = 0; k < members.size(); k += stride) sampled.push_back(members[k]);
   o.bbox[0] = std::max(0, u0);
   o.bbox[1] = std::max(0, v0);
   o.bbox[2] = std::min(ctx.geometry.size.width, u1);
   o.bbox[3] = std::min(ctx.geometry.size.height, v1);
   for (int k = 0; k < 3; ++k) {
     scratch.clear();
-    for (int i : members) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam[k]);
+    for (int i : sampled) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam[k]);
     const auto [lo, hi] = quantile_range(scratch, config.extent_percentile);
     o.center[k] = 0.5 * (lo + hi);
     o.size[k] = hi - lo;
   }
   scratch.clear();
-  for (int i : members) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam.norm());
+  for (int i : sampled) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam.norm());
   o.distance_m = quantile(scratch, config.distance_percentile);
   o.azimuth_deg = scene::azimuth_deg_of(o.center[0], o.center[2]);
   o.dynamic = static_cast<float>(dynamic) >= config.dynamic_share * static_cast<float>(members.size());
   if (ctx.ground && ctx.height.size() == pts.size()) {
     scratch.clear();
-    for (int i : members) scratch.push_back(ctx.height[static_cast<std::size_t>(i)]);
+    for (int i : sampled) scratch.push_back(ctx.height[static_cast<std::size_t>(i)]);
     o.head_height = quantile(scratch, config.extent_percentile) >= config.head_height_lower_m;
   }
   o.object_class =
-      is_wall(ctx, members, config, scratch) ? scene::ObjectClass::kWall : scene::ObjectClass::kObstacle;
+      is_wall(ctx, sampled, config, scratch) ? scene::ObjectClass::kWall : scene::ObjectClass::kObstacle;
   return o;
 }
 

@@ -91,6 +91,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config_, voi_);
   // Walls first; the rest through the U-disparity; the walls' points as regions of their own.
   const WallPoints walls = extract_walls(ctx, selected, config_);
+  const auto t_walls = std::chrono::steady_clock::now();
   std::vector<std::uint8_t> rest = selected;
   for (std::size_t i = 0; i < n; ++i) rest[i] = walls.point_wall[i] < 0 ? rest[i] : 0;
   UDisparityRegions regions = u_disparity_.segment(ctx, rest, config_);
@@ -134,12 +135,12 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   if (print_timing_) {
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const auto end = std::chrono::steady_clock::now();
-    std::fprintf(
-        stderr,
-        "obstacles: %.3f ms (histogram %.3f, merge %.3f, superpixels %.3f, objects %.3f), %zu points, "
-        "%d regions, %zu objects\n",
-        ms(start, end), ms(start, t_histogram), ms(t_histogram, t_merge), ms(t_merge, t_refine),
-        ms(t_refine, end), n, raw_regions, out.objects.size());
+    std::fprintf(stderr,
+                 "obstacles: %.3f ms (walls %.3f, histogram %.3f, merge %.3f, superpixels %.3f, objects "
+                 "%.3f), %zu points, "
+                 "%d regions, %zu objects\n",
+                 ms(start, end), ms(start, t_walls), ms(t_walls, t_histogram), ms(t_histogram, t_merge),
+                 ms(t_merge, t_refine), ms(t_refine, end), n, raw_regions, out.objects.size());
   }
   return out;
 }

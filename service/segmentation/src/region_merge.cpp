@@ -11,6 +11,8 @@
 namespace sov::segmentation {
 namespace {
 
+constexpr float kOnTopTolerance_m = 0.10f;
+
 /// A region's heading-frame box and point moments.
 struct Box3 {
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
@@ -99,14 +101,22 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
       if (parent[a] != static_cast<int>(a) || boxes[a].empty()) continue;
       for (std::size_t b = a + 1; b < r_count; ++b) {
         if (parent[b] != static_cast<int>(b) || boxes[b].empty()) continue;
-        if (regions.region_hanging[a] != regions.region_hanging[b] || wall[a] != wall[b]) continue;
+        if (wall[a] != wall[b]) continue;
         const Box3 &A = boxes[a], &B = boxes[b];
+        if (regions.region_hanging[a] != regions.region_hanging[b]) {
+          // A hanging part joins a standing one only sitting on it (a person's head on the
+          // torso), never beside a taller one (a sign on its pole).
+          const Box3& top = regions.region_hanging[a] != 0 ? A : B;
+          const Box3& bottom = regions.region_hanging[a] != 0 ? B : A;
+          if (bottom.hi.y() > top.lo.y() + kOnTopTolerance_m) continue;
+        }
         const float z = std::max(0.0f, std::min(A.lo.z(), B.lo.z()));
         const float gap = config.merge_gap_m + config.merge_gap_per_m * z;
         bool close = true;
         for (int k = 0; k < 3 && close; ++k) close = box_gap(A.lo[k], A.hi[k], B.lo[k], B.hi[k]) < gap;
         if (!close) continue;
         parent[b] = static_cast<int>(a);
+        regions.region_hanging[a] = regions.region_hanging[a] != 0 && regions.region_hanging[b] != 0;
         boxes[a].add(B);
         boxes[b] = Box3{};
         merged = true;

@@ -67,14 +67,8 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   // roll, so it reaches a little beyond the image on both sides.
   const int margin = width / 4;
   const int cols = (width + 2 * margin + cpb - 1) / cpb;
-  const int rows = static_cast<int>(std::ceil(fb / kMinDepthM / bin_px)) + 1;
+  const int all_rows = static_cast<int>(std::ceil(fb / kMinDepthM / bin_px)) + 1;
   if (width <= 0 || !(fb > 0)) return out;
-  count_.create(rows, cols, CV_32S);
-  standing_.create(rows, cols, CV_32S);
-  count_.setTo(0);
-  standing_.setTo(0);
-  cell_.assign(n, -1);
-  lowest_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), -1);
   const bool have_height = ctx.height.size() == n;
   Eigen::Vector3f right = Eigen::Vector3f::UnitX(), forward = Eigen::Vector3f::UnitZ();
   if (ctx.ground) {
@@ -82,16 +76,34 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     forward = ctx.ground->forward.cast<float>();
   }
   const double cx = ctx.geometry.cx + margin;
-  auto* count = count_.ptr<int>();
-  auto* standing = standing_.ptr<int>();
+  // The cells of the points, then only the band of disparity rows they use (the VOI's depths).
+  cell_.assign(n, -1);
+  int r_min = all_rows, r_max = -1;
   for (std::size_t i = 0; i < n; ++i) {
     if (selected[i] == 0) continue;
     const float z = forward.dot(pts[i].p_cam);
     if (!(z > 0)) continue;
     const double u = cx + f * right.dot(pts[i].p_cam) / z;
     const int c = std::clamp(static_cast<int>(std::floor(u / cpb)), 0, cols - 1);
-    const int r = std::min(static_cast<int>(fb / z / bin_px), rows - 1);
-    const int k = r * cols + c;
+    const int r = std::min(static_cast<int>(fb / z / bin_px), all_rows - 1);
+    cell_[i] = r * cols + c;
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  if (r_max < 0) return out;
+  const int pad = std::max(config.dilate, config.erode) + 1;
+  const int r0 = std::max(0, r_min - pad);
+  const int rows = std::min(all_rows - 1, r_max + pad) - r0 + 1;
+  count_.create(rows, cols, CV_32S);
+  standing_.create(rows, cols, CV_32S);
+  count_.setTo(0);
+  standing_.setTo(0);
+  lowest_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), -1);
+  auto* count = count_.ptr<int>();
+  auto* standing = standing_.ptr<int>();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cell_[i] < 0) continue;
+    const int k = cell_[i] - r0 * cols;
     cell_[i] = k;
     ++count[k];
     if (!have_height || ctx.height[i] < config.head_height_lower_m) ++standing[k];

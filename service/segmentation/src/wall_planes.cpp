@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace sov::segmentation {
 namespace {
 
-constexpr std::size_t kMaxSamples = 3000;
+constexpr std::size_t kMaxSamples = 1500;
 constexpr int kIterations = 80;
 constexpr int kMaxWalls = 3;
+constexpr std::size_t kCheckedLines = 6;
 constexpr float kMinPairDistanceM = 0.5f;  // the two points that define a candidate line
 constexpr float kMaxRunGapM = 0.4f;        // a wall is contiguous along its line
 
@@ -38,6 +40,28 @@ std::pair<float, float> widest_run(std::vector<float>& t) {
   return best;
 }
 
+/// Is `line` a wall: its inliers' widest contiguous run (t0, t1, set on the line) at least
+/// wall_min_width_m wide and wall_min_height_m tall?
+bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleConfig& config, WallLine& line,
+                 std::vector<float>& along, std::vector<float>& heights) {
+  along.clear();
+  for (const TopPoint& p : sample) {
+    if (line.distance(p.l, p.f) < tol) along.push_back(line.along(p.l, p.f));
+  }
+  if (along.size() < 2) return false;
+  std::tie(line.t0, line.t1) = widest_run(along);
+  if (line.t1 - line.t0 < config.wall_min_width_m) return false;
+  heights.clear();
+  for (const TopPoint& p : sample) {
+    const float t = line.along(p.l, p.f);
+    if (line.distance(p.l, p.f) < tol && t >= line.t0 && t <= line.t1) heights.push_back(p.h);
+  }
+  if (heights.size() < 2) return false;
+  std::sort(heights.begin(), heights.end());
+  const auto q = static_cast<std::size_t>(config.extent_percentile * static_cast<float>(heights.size() - 1));
+  return heights[heights.size() - 1 - q] - heights[q] >= config.wall_min_height_m;
+}
+
 }  // namespace
 
 WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
@@ -61,10 +85,10 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
   std::minstd_rand rng(1);  // deterministic: the same frame gives the same walls
   std::vector<WallLine> walls;
   std::vector<float> along, heights;
+  std::vector<std::pair<std::size_t, WallLine>> lines;
   while (static_cast<int>(walls.size()) < kMaxWalls && sample.size() >= 2) {
     std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
-    WallLine best;
-    std::size_t best_inliers = 0;
+    lines.clear();
     for (int it = 0; it < kIterations; ++it) {
       const TopPoint &a = sample[pick(rng)], &b = sample[pick(rng)];
       const float dl = b.l - a.l, df = b.f - a.f, len = std::hypot(dl, df);
@@ -73,27 +97,20 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       line.c = line.nl * a.l + line.nf * a.f;
       std::size_t inliers = 0;
       for (const TopPoint& p : sample) inliers += line.distance(p.l, p.f) < tol ? 1 : 0;
-      if (inliers > best_inliers) {
-        best_inliers = inliers;
-        best = line;
-      }
+      lines.emplace_back(inliers, line);
     }
-    if (best_inliers < 2) break;
-    along.clear();
-    for (const TopPoint& p : sample) {
-      if (best.distance(p.l, p.f) < tol) along.push_back(best.along(p.l, p.f));
+    // The best supported lines in turn: the first that is a wall (the plane of a sign or of a
+    // box's face may have more points than a dark wall).
+    const std::size_t checked = std::min<std::size_t>(kCheckedLines, lines.size());
+    std::partial_sort(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(checked), lines.end(),
+                      [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::optional<WallLine> found;
+    for (std::size_t k = 0; k < checked && !found; ++k) {
+      WallLine line = lines[k].second;
+      if (wall_extent(sample, tol, config, line, along, heights)) found = line;
     }
-    std::tie(best.t0, best.t1) = widest_run(along);
-    heights.clear();
-    for (const TopPoint& p : sample) {
-      const float t = best.along(p.l, p.f);
-      if (best.distance(p.l, p.f) < tol && t >= best.t0 && t <= best.t1) heights.push_back(p.h);
-    }
-    if (best.t1 - best.t0 < config.wall_min_width_m || heights.size() < 2) break;
-    std::sort(heights.begin(), heights.end());
-    const auto q =
-        static_cast<std::size_t>(config.extent_percentile * static_cast<float>(heights.size() - 1));
-    if (heights[heights.size() - 1 - q] - heights[q] < config.wall_min_height_m) break;
+    if (!found) break;
+    const WallLine best = *found;
     walls.push_back(best);
     std::erase_if(sample, [&](const TopPoint& p) {
       const float t = best.along(p.l, p.f);
