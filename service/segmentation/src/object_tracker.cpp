@@ -7,6 +7,7 @@ namespace sov::segmentation {
 namespace {
 
 constexpr float kMinTrackIou = 0.1f;
+constexpr float kMaxSpeedPerFrame_m = 0.3f;  // 4.5 m/s at 15 fps: faster is a wrong match
 
 /// The axis-aligned box around `b` moved by T.
 ObjectBox moved_box(const ObjectBox& b, const Eigen::Isometry3d& T) {
@@ -28,15 +29,28 @@ float box_iou_3d(const ObjectBox& a, const ObjectBox& b) {
 
 std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candidates,
                                        const Eigen::Isometry3d& T_curr_prev, IdAllocator& ids) {
-  for (Track& t : tracks_) t.box = moved_box(t.box, T_curr_prev);
+  // Where the previous objects are now: moved by the camera's motion (kept for the velocity) and
+  // by their own.
+  std::vector<Eigen::Vector3f> moved_centre(tracks_.size());
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    Track& track = tracks_[t];
+    track.box = moved_box(track.box, T_curr_prev);
+    moved_centre[t] = 0.5f * (track.box.lo + track.box.hi);
+    track.box.lo += track.velocity;
+    track.box.hi += track.velocity;
+  }
   std::vector<int> out(candidates.size(), 0);
   std::vector<std::uint8_t> track_used(tracks_.size(), 0);
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return candidates[a].points > candidates[b].points; });
-  // 1. The labels the points carried, larger regions first.
-  for (std::size_t k : order) {
+  // 1. The labels the points carried, the regions with more points carrying theirs first.
+  std::vector<std::size_t> by_votes = order;
+  std::stable_sort(by_votes.begin(), by_votes.end(), [&](std::size_t a, std::size_t b) {
+    return candidates[a].previous_votes > candidates[b].previous_votes;
+  });
+  for (std::size_t k : by_votes) {
     const TrackCandidate& c = candidates[k];
     if (c.previous_id <= 0 ||
         static_cast<float>(c.previous_votes) < config_.id_vote * static_cast<float>(c.points)) {
@@ -59,7 +73,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     float best_iou = kMinTrackIou, best_dist = config_.track_match_distance_m;
     bool by_overlap = false;
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
-      if (track_used[t] != 0) continue;
+      if (track_used[t] != 0 || tracks_[t].wall != candidates[k].wall) continue;
       const float iou = box_iou_3d(b, tracks_[t].box);
       if (iou >= best_iou) {
         best_iou = iou;
@@ -82,12 +96,26 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
   // 3. New ids; then this frame's objects, with the recently missed ones kept for a while.
   std::vector<Track> next;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    if (out[k] == 0) out[k] = ids.next();
-    next.push_back({out[k], candidates[k].box, 0});
+    Track track{out[k], candidates[k].box, 0, candidates[k].wall, Eigen::Vector3f::Zero()};
+    if (out[k] == 0) {
+      track.id = out[k] = ids.next();
+    } else {
+      for (std::size_t t = 0; t < tracks_.size(); ++t) {
+        if (tracks_[t].id != out[k] || tracks_[t].missed != 0) continue;
+        const Eigen::Vector3f step = 0.5f * (track.box.lo + track.box.hi) - moved_centre[t];
+        track.velocity = 0.5f * (tracks_[t].velocity + step);
+        if (track.velocity.norm() > kMaxSpeedPerFrame_m)
+          track.velocity *= kMaxSpeedPerFrame_m / track.velocity.norm();
+        break;
+      }
+    }
+    next.push_back(track);
   }
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     if (track_used[t] == 0 && tracks_[t].missed < config_.track_max_missed_frames) {
-      next.push_back({tracks_[t].id, tracks_[t].box, tracks_[t].missed + 1});
+      Track kept = tracks_[t];
+      ++kept.missed;
+      next.push_back(kept);
     }
   }
   tracks_ = std::move(next);

@@ -1,10 +1,10 @@
 #pragma once
 // Stable object identifiers across frames. A region keeps the previous id most of its points
 // carried (their label in the previous frame's label image, read at pixel_prev) when at least
-// id_vote of its points had it and no larger region took it this frame; otherwise the id of a
-// previous object, moved by the camera's motion, whose 3-D box overlaps its box or whose centre is
-// near (people: their dynamic points are re-created every frame and carry no previous label);
-// otherwise a new id.
+// id_vote of its points had it and no region with more points carrying it took it this frame;
+// otherwise the id of a previous object of the same kind (wall or not), moved by the camera's
+// motion and its own, whose 3-D box overlaps its box or whose centre is near (people: their dynamic
+// points are re-created every frame and carry no previous label); otherwise a new id.
 
 #include <vector>
 
@@ -22,6 +22,7 @@ struct TrackCandidate {
   int previous_id = 0;     ///< the dominant previous object label among its points, 0 none
   int previous_votes = 0;  ///< its points that carried previous_id
   ObjectBox box;           ///< camera frame, this frame
+  bool wall = false;       ///< a wall matches only a wall, an obstacle only an obstacle
 };
 
 class ObjectTracker {
@@ -36,6 +37,9 @@ class ObjectTracker {
     int id = 0;
     ObjectBox box;
     int missed = 0;  ///< frames since it was last detected
+    bool wall = false;
+    /// Its own motion a frame in the camera frame (a person crossing), smoothed.
+    Eigen::Vector3f velocity = Eigen::Vector3f::Zero();
   };
   ObstacleConfig config_;
   std::vector<Track> tracks_;

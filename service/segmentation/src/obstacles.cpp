@@ -123,6 +123,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);
     c.box = box_of(o);
+    c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);
     out.objects.push_back(o);
     kept.push_back(r);
