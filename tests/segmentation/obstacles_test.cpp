@@ -111,6 +111,26 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
+  // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
+  // seen, all of it above head_height_lower_m, with the box nearer right under it in the
+  // disparity map; beside the box the whole panel is seen.
+  SyntheticScene scene;
+  scene.add({-0.65f, 0.65f, 0.0f, 2.2f, 4.0f});
+  scene.add({-0.4f, 0.4f, 0.0f, 1.2f, 2.5f});
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  for (const auto& o : objects) EXPECT_FALSE(o.head_height);
+  // The disparity map is what tells: without it the panel's top hangs in the air.
+  FrameContext ctx = scene.context();
+  ctx.disparity = nullptr;
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  const auto blind = seg.process(ctx, ids).objects;
+  EXPECT_TRUE(std::any_of(blind.begin(), blind.end(), [](const auto& o) { return o.head_height; }));
+}
+
 TEST(Obstacles, AWideTallPlaneIsAWallAndABoxBeforeItAnObstacle) {
   SyntheticScene scene;
   scene.add({-2.0f, 1.5f, 0.0f, 2.2f, 4.6f});  // the wall across the path

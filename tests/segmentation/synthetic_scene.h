@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "context.h"
@@ -77,6 +79,23 @@ class SyntheticScene {
     }
   }
 
+  /// Keeps the nearest point of each pixel (what the camera sees) and draws the disparity map of
+  /// the visible points, each on its 2x2 block.
+  void occlude() {
+    std::map<std::pair<int, int>, fusion::SegmentationPoint> nearest;
+    for (const auto& p : points_) {
+      auto [it, inserted] = nearest.try_emplace({p.pixel.y, p.pixel.x}, p);
+      if (!inserted && p.p_cam.z() < it->second.p_cam.z()) it->second = p;
+    }
+    points_.clear();
+    disparity_ = cv::Mat::zeros(geometry_.size, CV_32F);
+    for (const auto& [px, p] : nearest) {
+      points_.push_back(p);
+      const float d = static_cast<float>(geometry_.f_px * geometry_.baseline_m / p.p_cam.z());
+      disparity_(cv::Rect(p.pixel.x - 1, p.pixel.y - 1, 2, 2)).setTo(d);
+    }
+  }
+
   /// Every point's pixel_prev: where it was before the camera moved by T_curr_prev.
   void set_previous_pixels(const Eigen::Isometry3d& T_curr_prev) {
     const Eigen::Isometry3f T_prev_curr = T_curr_prev.inverse().cast<float>();
@@ -94,6 +113,7 @@ class SyntheticScene {
     ctx.geometry = geometry_;
     ctx.points = &points_;
     ctx.ground = ground_;
+    if (!disparity_.empty()) ctx.disparity = &disparity_;
     for (const auto& p : points_) {
       const float h = ground_.height(p.p_cam);
       ctx.height.push_back(h);
@@ -119,6 +139,7 @@ class SyntheticScene {
   pipeline::RectifiedGeometry geometry_;
   GroundModel ground_;
   std::vector<fusion::SegmentationPoint> points_;
+  cv::Mat disparity_;  ///< CV_32F, after occlude()
 };
 
 }  // namespace sov::segmentation::testing
