@@ -1,12 +1,14 @@
 #include "object_tracker.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace sov::segmentation {
 namespace {
 
 constexpr float kMinTrackIou = 0.1f;
+constexpr float kReachGrowthPerMissedFrame = 0.2f;
 constexpr float kMaxSpeedPerFrame_m = 0.3f;  // 4.5 m/s at 15 fps: faster is a wrong match
 
 /// The axis-aligned box around `b` moved by T.
@@ -70,7 +72,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     const ObjectBox& b = candidates[k].box;
     const Eigen::Vector3f centre = 0.5f * (b.lo + b.hi);
     int best = -1;
-    float best_iou = kMinTrackIou, best_dist = config_.track_match_distance_m;
+    float best_iou = kMinTrackIou, best_dist = std::numeric_limits<float>::max();
     bool by_overlap = false;
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
       if (track_used[t] != 0 || tracks_[t].wall != candidates[k].wall) continue;
@@ -83,7 +85,10 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
       }
       if (by_overlap) continue;
       const float dist = (centre - 0.5f * (tracks_[t].box.lo + tracks_[t].box.hi)).norm();
-      if (dist < best_dist) {
+      // The longer unseen, the less certain where it is.
+      const float reach =
+          config_.track_match_distance_m * (1.0f + kReachGrowthPerMissedFrame * tracks_[t].missed);
+      if (dist < reach && dist < best_dist) {
         best_dist = dist;
         best = static_cast<int>(t);
       }

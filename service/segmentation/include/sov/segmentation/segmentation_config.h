@@ -100,11 +100,11 @@ struct ObstacleConfig {
   /// An object keeps the previous id most of its points had when at least this share had one.
   float id_vote = 0.3f;
   /// Otherwise it takes the id of a previous object (moved by the camera's motion) whose 3-D box
-  /// overlaps its box or whose centre is within this (m): the dynamic points of people are
-  /// re-created every frame and carry no previous label.
+  /// overlaps its box or whose centre is within this (m; a fifth more for every frame it went
+  /// unseen): the dynamic points of people are re-created every frame and carry no previous label.
   float track_match_distance_m = 0.5f;
   /// Frames an object may go undetected and still give its id back when it is found again.
-  int track_max_missed_frames = 5;
+  int track_max_missed_frames = 8;
 };
 
 struct FreeSpaceConfig {
