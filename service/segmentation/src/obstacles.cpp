@@ -1,8 +1,10 @@
 #include "obstacles.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <tuple>
 #include <utility>
 
 #include "object_properties.h"
