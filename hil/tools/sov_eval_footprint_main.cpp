@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
   if (!rec) return fail(rec.error().message);
 
   pipeline::PipelineConfig config;
-  pipeline::set_volume_of_interest(config, static_cast<float>(grid.forward_m), static_cast<float>(grid.half_width_m));
+  pipeline::set_volume_of_interest(config, static_cast<float>(grid.forward_m),
+                                   static_cast<float>(grid.half_width_m));
   pipeline::Pipeline pipe(rec->calibration(), config);
   // The geometry of the rectified left image gt/disparity lives in: the pipeline's own.
   const pipeline::RectifiedGeometry gt_geometry = pipeline::RectifyStage(rec->calibration(), 1e9).geometry();

@@ -374,7 +374,8 @@ int main(int argc, char** argv) {
       }
       sim::FreeSpaceOptions hazards;
       hazards.min_pit_depth_m = kMinNegativeDepthM;
-      free_space.add(ours.free_space, sim::true_free_space(snapshot, T_world_cam0, {}, hazards), true_depth_hazards);
+      free_space.add(ours.free_space, sim::true_free_space(snapshot, T_world_cam0, {}, hazards),
+                     true_depth_hazards);
       free_space_all_pits.add(ours.free_space, gt.free_space, true_depth);
     }
     for (const auto& [stage, ms] : ours.stages_ms) {
@@ -462,12 +463,14 @@ int main(int argc, char** argv) {
         lo, negatives.first_detection_m.size(), negatives.seen.size());
   }
   if (setup) {
-    std::printf("free_space.blockers: standing and hanging obstacles, pits deeper than %.2f m\n", kMinNegativeDepthM);
+    std::printf("free_space.blockers: standing and hanging obstacles, pits deeper than %.2f m\n",
+                kMinNegativeDepthM);
     std::printf("free_space.success: %.2f %% (%lld of %lld frames; issue >= 95 %%)\n",
                 100.0 * free_space.success.value(), free_space.success.k, free_space.success.n);
-    std::printf("free_space.success_all_pits: %.2f %% (%lld of %lld frames; every pit blocks, as gt/objects.jsonl)\n",
-                100.0 * free_space_all_pits.success.value(), free_space_all_pits.success.k,
-                free_space_all_pits.success.n);
+    std::printf(
+        "free_space.success_all_pits: %.2f %% (%lld of %lld frames; every pit blocks, as gt/objects.jsonl)\n",
+        100.0 * free_space_all_pits.success.value(), free_space_all_pits.success.k,
+        free_space_all_pits.success.n);
     std::printf("free_space.azimuth_error_deg: mean %.2f (over %lld frames with both directions)\n",
                 free_space.mean_abs_azimuth_error_deg(), free_space.azimuth_frames);
   } else {

@@ -80,8 +80,9 @@ CorridorGeometry corridor_geometry(const SceneSnapshot& snapshot, const Eigen::I
   for (const PlacedPrimitive& pp : snapshot.prims) {
     Vector3d lo, hi;
     pp.prim.bounds(&lo, &hi);
-    const bool blocks = pp.prim.kind == PrimitiveKind::kPit ? -lo.z() >= min_pit_depth_m
-                                                            : (hi.z() > kMinBlockerHeightM && lo.z() < voi.up_m);
+    const bool blocks = pp.prim.kind == PrimitiveKind::kPit
+                            ? -lo.z() >= min_pit_depth_m
+                            : (hi.z() > kMinBlockerHeightM && lo.z() < voi.up_m);
     if (blocks) g.blockers.push_back({lo.head<2>(), hi.head<2>()});
   }
   g.foot = T_world_cam.translation().head<2>();

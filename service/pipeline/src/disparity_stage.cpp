@@ -117,6 +117,13 @@ Result<DisparityFrame> DisparityStage::process(const RectifiedFrame& in) {
     // SGBM gives fixed point with 4 fractional bits; invalid pixels are (minDisparity - 1) * 16.
     raw_.colRange(pad, raw_.cols).convertTo(match_disp_, CV_32F, 1.0 / 16.0);
     cv::threshold(match_disp_, match_disp_, 0.0, 0.0, cv::THRESH_TOZERO);
+    if (config_.min_texture > 0) {
+      // Mean |d/dx| (Sobel) of the matched left image over the window; textureless pixels lose theirs.
+      cv::Sobel(*ml, texture_, CV_16S, 1, 0, 3);
+      texture_ = cv::abs(texture_);
+      cv::boxFilter(texture_, texture_f_, CV_32F, cv::Size(config_.texture_window, config_.texture_window));
+      match_disp_.setTo(0.0f, texture_f_ < config_.min_texture);
+    }
     DisparityFrame out;
     out.t = in.t;
     out.index = in.index;

@@ -84,6 +84,18 @@ scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector
   std::vector<int> sampled;
   sampled.reserve(members.size() / stride + 1);
   for (std::size_t k = 0; k < members.size(); k += stride) sampled.push_back(members[k]);
+  // The image box over the same robust range as the 3-D box: a few stray points (a halo of stereo
+  // fattening, a wrong superpixel) must not stretch it.
+  if (config.extent_percentile > 0 && sampled.size() >= 20) {
+    scratch.clear();
+    for (int i : sampled) scratch.push_back(static_cast<float>(pts[static_cast<std::size_t>(i)].pixel.x));
+    const auto [ul, uh] = quantile_range(scratch, config.extent_percentile);
+    scratch.clear();
+    for (int i : sampled) scratch.push_back(static_cast<float>(pts[static_cast<std::size_t>(i)].pixel.y));
+    const auto [vl, vh] = quantile_range(scratch, config.extent_percentile);
+    u0 = static_cast<int>(ul) - 1, u1 = static_cast<int>(uh) + 1, v0 = static_cast<int>(vl) - 1,
+    v1 = static_cast<int>(vh) + 1;
+  }
   o.bbox[0] = std::max(0, u0);
   o.bbox[1] = std::max(0, v0);
   o.bbox[2] = std::min(ctx.geometry.size.width, u1);

@@ -87,6 +87,16 @@ struct DisparityConfig {
   /// Largest accepted step, pixels: a larger one means the window straddles an edge or the match is
   /// ambiguous (the pixel keeps SGM's value).
   float refine_max_step_px = 1.0f;
+  /// Texture filter: a matching-resolution pixel keeps its disparity only where the mean absolute
+  /// horizontal Sobel response of the left image over a texture_window square reaches this (grey
+  /// levels; 0 = off). SGM's smoothness carries a near object's disparity far into uniform sky and
+  /// other textureless surfaces, where nothing was matched (a 10 cm trunk grew a 0.5 m halo that
+  /// the fusion then confirmed). Measured on simulated head_height frame 10 (half resolution, 15 px
+  /// window): sky median 1.37, ground within 5 m 1st percentile 1.81, objects 5th percentile 5.0.
+  /// KITTI D1-all with 2.5 (9 px window) against off: 7.36/5.08/1.73/6.45 % against
+  /// 7.37/5.08/1.62/6.37 %; 4 and more costs the weakly textured ground its disparity.
+  float min_texture = 1.7f;
+  int texture_window = 15;
   /// Hole filling along rows (see the file comment): longest gap filled, input pixels (0 = none) ...
   int fill_max_gap_px = 8;
   /// ... and the largest disparity difference between the gap's two ends, pixels.
@@ -121,7 +131,7 @@ class DisparityStage final : public Stage<RectifiedFrame, DisparityFrame> {
   int match_disparities_;  ///< at the matching resolution
   DisparityConfig config_;
   cv::Ptr<cv::StereoSGBM> sgbm_;
-  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_;
+  cv::Mat small_left_, small_right_, padded_left_, padded_right_, raw_, match_disp_, texture_, texture_f_;
   RefineBuffers refine_;
 };
 
