@@ -89,12 +89,13 @@ TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
     EXPECT_EQ(labels.size(), cv::Size(320, 180));
     const cv::Mat truth = cv::imread((tmp / "rec" / "gt" / "labels" / (std::to_string(f->t) + ".png")).string(),
                                      cv::IMREAD_UNCHANGED);
-    // The bottom rows see the ground within 5 m: most of them are labelled ground, where the truth
-    // says ground.
+    // The bottom rows see the ground within 5 m: labelled ground where the truth says ground, with
+    // an IoU of at least 0.8 (measured 0.85-0.91; the foot of a box within the ground band, 15-30 cm,
+    // is the main difference).
     const cv::Rect bottom(0, 150, 320, 30);
     const cv::Mat ours = labels(bottom) == 65535, theirs = truth(bottom) == 65535;
-    EXPECT_GT(cv::countNonZero(ours & theirs), 0.8 * cv::countNonZero(theirs));
-    EXPECT_LT(cv::countNonZero(ours & ~theirs), 0.1 * cv::countNonZero(theirs));
+    EXPECT_GT(cv::countNonZero(ours & theirs), 0.9 * cv::countNonZero(theirs));
+    EXPECT_GT(cv::countNonZero(ours & theirs), 0.8 * cv::countNonZero(ours | theirs));
   }
 }
 
