@@ -88,8 +88,8 @@ TEST(Pipeline, RecoversAKnownConstantDisparity) {
   // Every stage ran, in the pipeline's order; the first frame has no motion yet.
   std::vector<std::string> names;
   for (const auto& [name, ms] : out.scene.stages_ms) names.push_back(name);
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"rectify", "disparity", "egomotion", "dynamics", "fusion", "segmentation"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"rectify", "disparity", "egomotion", "dynamics", "fusion",
+                                             "segmentation"}));
   ASSERT_TRUE(out.motion.has_value());
   EXPECT_EQ(out.motion->source, MotionSource::kNone);
   EXPECT_TRUE(out.T_world_cam0.isApprox(Eigen::Isometry3d::Identity()));

@@ -66,14 +66,17 @@ TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
 
 TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
   TempDir tmp;
-  const auto sim = test::run_command((test::bin_dir() / "sov-sim").string() +
-                                         " --scenario boxes_and_poles --seed 3 --frames 3 --width 320 --height 180"
-                                         " --out " + (tmp / "rec").string(),
-                                     tmp.path());
+  const auto sim =
+      test::run_command((test::bin_dir() / "sov-sim").string() +
+                            " --scenario boxes_and_poles --seed 3 --frames 3 --width 320 --height 180"
+                            " --out " +
+                            (tmp / "rec").string(),
+                        tmp.path());
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  const auto r = test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
-                                       (tmp / "scene.jsonl").string() + " --labels-dir " + (tmp / "labels").string(),
-                                   tmp.path());
+  const auto r =
+      test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
+                            (tmp / "scene.jsonl").string() + " --labels-dir " + (tmp / "labels").string(),
+                        tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(tmp / "scene.jsonl");
   ASSERT_EQ(lines.size(), 3u);
@@ -87,8 +90,8 @@ TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
         cv::imread((tmp / "labels" / (std::to_string(f->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(labels.type(), CV_16UC1);
     EXPECT_EQ(labels.size(), cv::Size(320, 180));
-    const cv::Mat truth = cv::imread((tmp / "rec" / "gt" / "labels" / (std::to_string(f->t) + ".png")).string(),
-                                     cv::IMREAD_UNCHANGED);
+    const cv::Mat truth = cv::imread(
+        (tmp / "rec" / "gt" / "labels" / (std::to_string(f->t) + ".png")).string(), cv::IMREAD_UNCHANGED);
     // The bottom rows see the ground within 5 m: labelled ground where the truth says ground, with
     // an IoU of at least 0.8 (measured 0.85-0.91; the foot of a box within the ground band, 15-30 cm,
     // is the main difference).

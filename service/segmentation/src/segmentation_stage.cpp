@@ -6,6 +6,7 @@
 #include "ground_labels.h"
 #include "ground_plane.h"
 #include "negative_obstacles.h"
+#include "object_feet.h"
 #include "obstacles.h"
 #include "sov/scene/labels.h"
 #include "sov/segmentation/gravity.h"
@@ -150,6 +151,7 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     }
   }
   out.objects = std::move(obs.objects);
+  extend_obstacle_feet(out.labels, disp.disparity, out.objects);
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();
   for (std::uint8_t gnd : ctx.is_ground) out.ground_points += gnd;
