@@ -3,6 +3,7 @@
 # scenario with seeds the tests do not use, replayed and scored by sov-eval-scene; the KITTI
 # footprints by sov-eval-footprint when ../shared/data is there.
 # Usage: scripts/segmentation-figures.sh [OUT_DIR (default out/segmentation)] [SEEDS (default "101 102")]
+# (FRAMES=N frames a recording, default 60; REC_DIR=DIR reuses recordings DIR/<scenario>_s<seed>)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 out=${1:-out/segmentation}
@@ -15,7 +16,7 @@ summary="$out/summary.txt"
 keys='ground.frames_with_plane|ground.angle_error_deg|ground.height_error_m|ground.pixel_iou:|obstacles.precision|obstacles.recall|obstacles.merged|obstacles.wall_class|obstacles.head_height_recall|obstacles.dynamic|identity.switches_per_100|negatives.precision|negatives.recall|negatives.strict_recall|negatives.detection_distance_m|free_space.success|stage_ms.segmentation'
 for seed in $seeds; do
   for scenario in $("$bin/sov-sim" --list | awk '{print $1}'); do
-    rec="$out/rec/${scenario}_s${seed}"
+    rec="${REC_DIR:-$out/rec}/${scenario}_s${seed}"  # REC_DIR: recordings made before, reused
     run="$out/run/${scenario}_s${seed}"
     [ -f "$rec/cam0/data.csv" ] || "$bin/sov-sim" --scenario "$scenario" --seed "$seed" --frames "$frames" --out "$rec" >/dev/null
     rm -rf "$run" && mkdir -p "$run"
