@@ -71,6 +71,7 @@ struct SegmentationStage::Impl {
   IdAllocator ids;
   std::vector<fusion::SegmentationPoint> cold_points;
   cv::Mat previous_labels;
+  int frames_since_model_start = 0;  ///< frames fused since the model last (re)started
 };
 
 SegmentationStage::SegmentationStage(const SegmentationConfig& config,
@@ -114,8 +115,14 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   out.ground_measured = ge.source == GroundSource::kMeasured;
   if (ge.plane) out.ground = to_scene(*ge.plane);
 
+  if (in.fused == nullptr || in.fused->model_reset) {
+    m.frames_since_model_start = 0;
+  } else {
+    ++m.frames_since_model_start;
+  }
   const bool fused_has_points = in.fused != nullptr && !in.fused->points.empty();
-  if (fused_has_points || !m.config.cold_start_from_disparity) {
+  const bool warm = fused_has_points && m.frames_since_model_start >= m.config.cold_start_frames;
+  if (warm || !m.config.cold_start_from_disparity) {
     static const std::vector<fusion::SegmentationPoint> kNone;
     ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
   } else {

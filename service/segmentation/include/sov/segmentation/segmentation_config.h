@@ -153,6 +153,9 @@ struct SegmentationConfig {
   /// current frame's disparity stands in for the segmentation set, so the wearer is not left
   /// without obstacles while the model confirms its points.
   bool cold_start_from_disparity = true;
+  /// ... for this many frames after the model started (or restarted): the fusion's min_confidence,
+  /// the frames a point needs before it is confident (the paper: 5).
+  int cold_start_frames = 5;
 };
 
 }  // namespace sov::segmentation
