@@ -128,6 +128,62 @@ TEST(FreeSpace, AConfirmedHoleBlocks) {
   EXPECT_EQ(fs->depth_m, 5.0);
 }
 
+/// Crossing points over a hole from forward f0..f1, lateral l0..l1, 5 cm apart.
+NegativeResult hole_at(const Scene& s, double f0, double f1, double l0, double l1) {
+  NegativeResult neg;
+  for (double f = f0; f <= f1 + 1e-9; f += 0.05) {
+    for (double l = l0; l <= l1 + 1e-9; l += 0.05) neg.blockers.push_back(s.to_camera(f, l, 0));
+  }
+  return neg;
+}
+
+TEST(FreeSpace, ACorridorKeepsTheMarginClearOfAHole) {
+  Scene s;
+  const NegativeResult neg = hole_at(s, 2.0, 2.6, -0.3, 0.3);
+  const FreeSpaceConfig config;
+  const auto fs = s.free_space(neg, config);
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->depth_m, 5.0);
+  // The hole's near corner (2 m ahead, 0.3 m aside) is half a corridor and the margin off its
+  // axis: 2 sin(a) - 0.3 cos(a) >= 0.45 + 0.10 from a = 25 deg (22 deg without the margin).
+  const double half = config.min_width_m / 2 + config.negative_margin_m;
+  const double a = std::abs(fs->azimuth_deg) * kDeg;
+  EXPECT_GE(2.0 * std::sin(a) - 0.3 * std::cos(a), half - 0.02);
+  EXPECT_NEAR(std::abs(fs->azimuth_deg), 25, 1.01);
+}
+
+TEST(FreeSpace, AHoleJustBehindBlocksACorridorTurnedOverIt) {
+  // The walker has just stepped past a hole beside the path: behind and to the right, within
+  // the margin of the foot point; a corridor turned right starts over it.
+  Scene s;
+  const NegativeResult neg = hole_at(s, -0.6, -0.05, 0.1, 0.6);
+  const auto turned = s.free_space(neg);
+  ASSERT_TRUE(turned);
+  EXPECT_EQ(turned->depth_m, 5.0);
+  EXPECT_LT(turned->azimuth_deg, 0);  // away from the hole
+  FreeSpaceConfig no_margin;
+  no_margin.negative_margin_m = 0;
+  const auto straight = s.free_space(neg, no_margin);
+  ASSERT_TRUE(straight);
+  EXPECT_EQ(straight->azimuth_deg, 0);
+}
+
+TEST(FreeSpace, ATentativeHoleBlocksToo) {
+  Scene s;
+  NegativeResult neg;
+  neg.tentative_blockers = hole_at(s, 2.0, 2.6, -0.3, 0.3).blockers;
+  const auto fs = s.free_space(neg);
+  ASSERT_TRUE(fs);
+  EXPECT_NEAR(std::abs(fs->azimuth_deg), 25, 1.01);
+}
+
+TEST(FreeSpace, StandingOverAHoleHasNoFreeDirection) {
+  Scene s;
+  NegativeResult neg = hole_at(s, -0.3, 0.4, -0.4, 0.4);
+  neg.under_foot = true;
+  EXPECT_FALSE(s.free_space(neg));
+}
+
 TEST(FreeSpace, ObstacleJustShortOfFullDepthIsWithinTheTolerance) {
   Scene s;
   s.box(4.9, -0.5, 0.5, 1.0);

@@ -187,6 +187,82 @@ TEST(NegativeObstacles, HolePassedByWhileWalkingKeepsItsId) {
   EXPECT_NEAR(frames[7].objects[0].distance_m, std::hypot(3.0 - 7 * 0.15, kHeight), 0.12);
 }
 
+TEST(NegativeObstacles, HoleLeavingUnderTheImageStaysReportedWhileSeenAndBlocksOutOfView) {
+  // The ground the image's bottom row sees: 1.96 m ahead.
+  const double bottom_m = kHeight / std::tan(kPitchRad + std::atan(360.0 / 700.0));
+  const Pit hole{3.0, 3.6, -0.3, 0.3, 1.2};
+  constexpr double kStep = 0.15;
+  constexpr int kFrames = 16;
+  const std::vector<NegativeResult> frames = run({hole}, kFrames, kStep);
+  int id = 0, out_of_view = 0;
+  for (int k = 2; k < kFrames; ++k) {
+    const double near = hole.f0 - k * kStep, far = hole.f1 - k * kStep;
+    if (far > bottom_m + 0.1) {
+      // Part of the opening is in the image: reported, with one id, its box on the bottom edge
+      // once the near edge has gone under it.
+      ASSERT_EQ(frames[k].objects.size(), 1u) << "frame " << k;
+      if (id == 0) id = frames[k].objects[0].id;
+      EXPECT_EQ(frames[k].objects[0].id, id) << "frame " << k;
+      if (near < bottom_m - 0.1) {
+        EXPECT_EQ(frames[k].objects[0].bbox[3], 720) << "frame " << k;
+      }
+    } else if (far < bottom_m - 0.1) {
+      // Wholly under the image: no object, but the opening, moved by the walk, still blocks.
+      ++out_of_view;
+      EXPECT_TRUE(frames[k].objects.empty()) << "frame " << k;
+      ASSERT_FALSE(frames[k].blockers.empty()) << "frame " << k;
+      for (const Eigen::Vector3f& b : frames[k].blockers) {
+        const Eigen::Vector2d fl = on_ground(b);
+        EXPECT_GT(fl.x(), near - 0.15) << "frame " << k;
+        EXPECT_LT(fl.x(), far + 0.15) << "frame " << k;
+        EXPECT_LT(std::abs(fl.y()), 0.3 + 0.15) << "frame " << k;
+      }
+    }
+  }
+  EXPECT_GE(out_of_view, 3);
+}
+
+TEST(NegativeObstacles, UnconfirmedHoleIsATentativeBlockerOnly) {
+  const std::vector<NegativeResult> frames = run({{3.0, 3.6, -0.3, 0.3, 0.8}}, 3, 0.0);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(frames[k].objects.empty());
+    EXPECT_TRUE(frames[k].blockers.empty());
+    ASSERT_FALSE(frames[k].tentative_blockers.empty());
+    for (const Eigen::Vector3f& b : frames[k].tentative_blockers) {
+      const Eigen::Vector2d fl = on_ground(b);
+      EXPECT_GT(fl.x(), 3.0 - 0.1);
+      EXPECT_LT(fl.x(), 3.6 + 0.1);
+    }
+  }
+  EXPECT_EQ(frames[2].objects.size(), 1u);
+  EXPECT_FALSE(frames[2].blockers.empty());
+  EXPECT_TRUE(frames[2].tentative_blockers.empty());
+}
+
+TEST(NegativeObstacles, WalkingOverAHoleIsUnderFootAndNotAfter) {
+  // A hole 0.6 m long walked over at 0.15 m a frame: seen ahead, then under the image, under the
+  // foot point from frame 20 (3.0 / 0.15) to 24 (3.6 / 0.15), behind after.
+  const std::vector<NegativeResult> frames = run({{3.0, 3.6, -0.3, 0.3, 1.2}}, 30, 0.15);
+  for (int k = 0; k < 30; ++k) {
+    const double near = 3.0 - k * 0.15, far = 3.6 - k * 0.15;
+    if (near < -0.05 && far > 0.05) {
+      EXPECT_TRUE(frames[k].under_foot) << "frame " << k;
+    }
+    if (near > 0.3 || far < -0.3) {
+      EXPECT_FALSE(frames[k].under_foot) << "frame " << k;
+    }
+  }
+}
+
+TEST(NegativeObstacles, CoversFootPoint) {
+  const GroundModel g = Rig().ground();
+  auto at = [&](double f, double l) { return (f * g.forward + l * g.right - g.d * g.up).cast<float>(); };
+  const std::vector<Eigen::Vector3f> around{at(-0.3, -0.3), at(0.05, 0.0), at(0.3, 0.3)};
+  EXPECT_TRUE(covers_foot_point(around, g, 0.2f));
+  const std::vector<Eigen::Vector3f> ahead{at(0.5, -0.3), at(1.0, 0.3)};
+  EXPECT_FALSE(covers_foot_point(ahead, g, 0.2f));
+}
+
 /// Runs a detector on a still camera over one set of pits a frame; the objects reported each frame.
 std::vector<std::size_t> reported_counts(const std::vector<std::vector<Pit>>& frames) {
   const Rig rig;

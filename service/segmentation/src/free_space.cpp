@@ -74,13 +74,13 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
 }
 
 double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_deg, double width_m,
-                      double max_depth_m) {
+                      double max_depth_m, double behind_m) {
   const double a = azimuth_deg / kDegPerRad, ca = std::cos(a), sa = std::sin(a), half = width_m / 2;
   double depth = max_depth_m;
   for (const PolarBlocker& b : blockers) {
     const double along = b.forward * ca + b.lateral * sa;
     const double across = b.lateral * ca - b.forward * sa;
-    if (along > 0 && std::abs(across) < half) depth = std::min(depth, along);
+    if (along > -behind_m && std::abs(across) < half) depth = std::min(depth, along);
   }
   return std::max(depth, 0.0);
 }
@@ -89,6 +89,7 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
                                                 const NegativeResult& negatives,
                                                 const FreeSpaceConfig& config, const SceneVolume& voi) {
   if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return std::nullopt;
+  if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   // Without a plane the camera frame stands in for the heading frame (level, 1.6 m up).
   const GroundModel ground = ctx.ground.value_or(GroundModel{});
   std::vector<Eigen::Vector3f> points;
@@ -107,8 +108,16 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
       weight.push_back(static_cast<float>(side * side));
     }
   }
-  const std::vector<PolarBlocker> blockers =
-      polar_blockers(points, weight, negatives.blockers, ground, config, voi);
+  const std::vector<PolarBlocker> blockers = polar_blockers(points, weight, {}, ground, config, voi);
+  std::vector<Eigen::Vector3f> hole_points = negatives.blockers;
+  hole_points.insert(hole_points.end(), negatives.tentative_blockers.begin(),
+                     negatives.tentative_blockers.end());
+  const std::vector<PolarBlocker> holes = polar_blockers({}, {}, hole_points, ground, config, voi);
+  const double margin = std::max(0.0f, config.negative_margin_m);
+  auto depth_of = [&](double azimuth_deg, double width_m) {
+    return std::min(corridor_depth(blockers, azimuth_deg, width_m, voi.forward_m),
+                    corridor_depth(holes, azimuth_deg, width_m + 2 * margin, voi.forward_m, margin));
+  };
 
   // Azimuths by increasing |a| (0, -1, +1, -2, ...), as the ground truth orders them: the first of
   // those within depth_tolerance_m of the deepest wins.
@@ -118,7 +127,7 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
   for (int k = 0; k <= 2 * steps; ++k) {
     const int i = (k + 1) / 2 * (k % 2 == 1 ? -1 : 1);
     azimuth.push_back(i * static_cast<double>(config.azimuth_step_deg));
-    depth.push_back(corridor_depth(blockers, azimuth.back(), config.min_width_m, voi.forward_m));
+    depth.push_back(depth_of(azimuth.back(), config.min_width_m));
     deepest = std::max(deepest, depth.back());
   }
   if (!(deepest > 0)) return std::nullopt;
@@ -127,7 +136,7 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
 
   scene::FreeSpace out{azimuth[best], depth[best], config.min_width_m};
   for (double w = config.min_width_m + 0.05; w <= config.max_width_m + 1e-6; w += 0.05) {
-    if (corridor_depth(blockers, out.azimuth_deg, w, voi.forward_m) < out.depth_m - 1e-6) break;
+    if (depth_of(out.azimuth_deg, w) < out.depth_m - 1e-6) break;
     out.width_m = w;
   }
   return out;

@@ -41,9 +41,10 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
                                          const SceneVolume& voi);
 
 /// Free depth along `azimuth_deg` (relative to the heading) of a corridor `width_m` wide, capped
-/// at max_depth_m: the nearest blocker ahead whose offset from the axis is under width / 2.
+/// at max_depth_m: the nearest blocker ahead (or less than behind_m behind the foot point, which
+/// blocks at 0) whose offset from the axis is under width / 2.
 double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_deg, double width_m,
-                      double max_depth_m);
+                      double max_depth_m, double behind_m = 0);
 
 /// `point_object` is ObstacleResult::point_object (per point, 0 none).
 std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,

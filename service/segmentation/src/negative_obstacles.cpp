@@ -45,6 +45,15 @@ void merge_into(NegativeCandidate& a, NegativeCandidate&& b) {
   a.pts.insert(a.pts.end(), b.pts.begin(), b.pts.end());
 }
 
+/// Adds the label pixels of `pixels` (top-left of their step block) with `id`.
+void add_pixels(const std::vector<cv::Point2i>& pixels, int step, int id, NegativeResult& out) {
+  for (const cv::Point2i& px : pixels) {
+    for (int dv = 0; dv < step; ++dv) {
+      for (int du = 0; du < step; ++du) out.pixels.push_back({{px.x + du, px.y + dv}, id});
+    }
+  }
+}
+
 scene::SceneObject to_object(const NegativeCandidate& c, int id) {
   scene::SceneObject o;
   o.id = id;
@@ -58,6 +67,27 @@ scene::SceneObject to_object(const NegativeCandidate& c, int id) {
 }
 
 }  // namespace
+
+Projected project_points(const std::vector<Eigen::Vector3f>& pts, const pipeline::RectifiedGeometry& g,
+                         int step) {
+  Projected out;
+  step = std::max(1, step);
+  const auto f = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
+  for (const Eigen::Vector3f& X : pts) {
+    if (X.z() > 0.1f) {
+      // The inverse of a sample's ray through its pixel centre (find_negative_candidates).
+      const float u = std::floor(f * X.x() / X.z() + cx), v = std::floor(f * X.y() / X.z() + cy);
+      if (u >= 0 && v >= 0 && u < static_cast<float>(g.size.width) && v < static_cast<float>(g.size.height)) {
+        const int ui = static_cast<int>(u), vi = static_cast<int>(v);
+        out.pixels.push_back({ui - ui % step, vi - vi % step});
+        out.inside.push_back(X);
+        continue;
+      }
+    }
+    out.outside.push_back(X);
+  }
+  return out;
+}
 
 float GroundBox::gap(const GroundBox& o) const {
   const float gf = std::max({0.0f, o.f0 - f1, f0 - o.f1}), gl = std::max({0.0f, o.l0 - l1, l0 - o.l1});
@@ -89,7 +119,8 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   // too small by a pixel or two (weak texture, 3-4 m ahead) keeps most of its samples on the plane
   // in the same cells.
   std::vector<Sample> samples;
-  cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1);
+  cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1),
+          shallow = cv::Mat::zeros(nf, nl, CV_32SC1);
   auto cell_of = [&](float f, float l, int* cf, int* cl) {
     if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) return false;
     *cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
@@ -116,7 +147,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       const float f = fwd.dot(P), l = right.dot(P);
       if (!cell_of(f, l, &cf, &cl)) continue;
       samples.push_back({{u, v}, P, f, l, cf * nl + cl});
-      if (h < -config.below_m) ++counts.at<int>(cf, cl);
+      ++(h < -config.below_m ? counts : shallow).at<int>(cf, cl);
     }
   }
   if (samples.empty()) return out;
@@ -131,6 +162,26 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   }
   cv::Mat regions, stats, centroids;
   const int n = cv::connectedComponentsWithStats(occupied, regions, stats, centroids, 8, CV_32S);
+  // The regions grow over the cells next to them where the ground seen dips under the plane by
+  // less than below_m (most of their samples): the upper part of a pit's far wall, which is all of
+  // it the image still sees as the wearer nears its far rim.
+  for (int it = 0; it < config.grow_cells; ++it) {
+    const cv::Mat before = regions.clone();
+    for (int cf = 0; cf < nf; ++cf) {
+      for (int cl = 0; cl < nl; ++cl) {
+        const int dip = shallow.at<int>(cf, cl);
+        if (before.at<int>(cf, cl) != 0 || dip < std::max(1, config.min_cell_pixels) ||
+            static_cast<float>(dip) <
+                config.min_deep_share * static_cast<float>(seen_ground.at<int>(cf, cl))) {
+          continue;
+        }
+        for (int k = 0; k < 9 && regions.at<int>(cf, cl) == 0; ++k) {
+          const int f = cf + k / 3 - 1, l = cl + k % 3 - 1;
+          if (f >= 0 && f < nf && l >= 0 && l < nl) regions.at<int>(cf, cl) = before.at<int>(f, l);
+        }
+      }
+    }
+  }
   std::vector<int> keep(n, -1);  // region -> candidate index
   for (int r = 1; r < n; ++r) {
     if (stats.at<int>(r, cv::CC_STAT_AREA) < config.min_region_cells) continue;
@@ -178,7 +229,44 @@ void NegativeDetector::predict(const FrameContext& ctx) {
   const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
   for (Track& t : tracks_) {
     for (Eigen::Vector3f& c : t.corners) c = T * c;
+    for (Eigen::Vector3f& p : t.pts) p = T * p;
   }
+}
+
+bool covers_foot_point(const std::vector<Eigen::Vector3f>& pts, const GroundModel& g, float reach_m) {
+  const Eigen::Vector3f fwd = g.forward.cast<float>(), right = g.right.cast<float>();
+  float f0 = 1e9f, f1 = -1e9f, l0 = 1e9f, l1 = -1e9f, nearest = 1e9f;
+  for (const Eigen::Vector3f& X : pts) {
+    const float f = fwd.dot(X), l = right.dot(X);
+    f0 = std::min(f0, f), f1 = std::max(f1, f), l0 = std::min(l0, l), l1 = std::max(l1, l);
+    nearest = std::min(nearest, std::hypot(f, l));
+  }
+  return f0 <= reach_m && f1 >= -reach_m && l0 <= reach_m && l1 >= -reach_m && nearest <= reach_m;
+}
+
+void NegativeDetector::report_unseen(const Track& track, const FrameContext& ctx, NegativeResult& out) const {
+  out.blockers.insert(out.blockers.end(), track.pts.begin(), track.pts.end());
+  const int step = std::max(1, config_.pixel_step);
+  const Projected seen = project_points(track.pts, ctx.geometry, step);
+  if (static_cast<int>(seen.inside.size()) <
+      std::max(1, config_.min_cell_pixels * config_.min_region_cells)) {
+    return;
+  }
+  NegativeCandidate c;
+  c.lo = c.hi = seen.inside.front();
+  c.nearest_m = std::numeric_limits<float>::max();
+  for (const Eigen::Vector3f& X : seen.inside) {
+    c.lo = c.lo.cwiseMin(X), c.hi = c.hi.cwiseMax(X), c.nearest_m = std::min(c.nearest_m, X.norm());
+  }
+  c.u0 = c.v0 = std::numeric_limits<int>::max();
+  c.u1 = c.v1 = -1;
+  for (const cv::Point2i& px : seen.pixels) {
+    c.u0 = std::min(c.u0, px.x), c.v0 = std::min(c.v0, px.y);
+    c.u1 = std::max(c.u1, std::min(ctx.geometry.size.width, px.x + step));
+    c.v1 = std::max(c.v1, std::min(ctx.geometry.size.height, px.y + step));
+  }
+  out.objects.push_back(to_object(c, track.id));
+  add_pixels(seen.pixels, step, track.id, out);
 }
 
 NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& ids) {
@@ -222,37 +310,62 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
   tracks_.insert(tracks_.end(), fresh.begin(), fresh.end());
 
   std::vector<Track> kept;
+  const int step = std::max(1, config_.pixel_step);
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     Track track = tracks_[t];
     if (seen[t] < 0) {
       // Confirmed hazards survive a few frames unseen (passing out of view for a moment, a frame of
-      // poor disparity), unconfirmed candidates a short gap.
-      ++track.missed;
-      if (track.missed <= (track.id != 0 ? config_.max_missed_frames : config_.max_confirm_gap_frames)) {
-        kept.push_back(track);
+      // poor disparity), and longer while they leave the view; unconfirmed candidates a short gap.
+      if (track.id == 0) {
+        if (++track.missed <= config_.max_confirm_gap_frames) kept.push_back(std::move(track));
+        continue;
+      }
+      if (ctx.ground) {
+        const Eigen::Vector3f fwd = ctx.ground->forward.cast<float>();
+        std::erase_if(track.pts,
+                      [&](const Eigen::Vector3f& X) { return fwd.dot(X) <= -config_.keep_behind_m; });
+      }
+      if (track.pts.empty()) continue;  // passed by
+      const std::size_t inside = project_points(track.pts, ctx.geometry, step).inside.size();
+      const bool leaving =
+          static_cast<float>(inside) < config_.leaving_view_share * static_cast<float>(track.pts.size());
+      ++(leaving ? track.leaving : track.missed);
+      if (track.missed <= config_.max_missed_frames && track.leaving <= config_.max_leaving_frames) {
+        report_unseen(track, ctx, out);
+        kept.push_back(std::move(track));
       }
       continue;
     }
     const NegativeCandidate& c = merged[seen[t]];
     ++track.hits;
-    track.missed = 0;
+    track.missed = track.leaving = 0;
     const GroundModel& g = *ctx.ground;
     track.corners[0] = on_ground(g, c.box.f0, c.box.l0), track.corners[1] = on_ground(g, c.box.f0, c.box.l1);
     track.corners[2] = on_ground(g, c.box.f1, c.box.l1), track.corners[3] = on_ground(g, c.box.f1, c.box.l0);
+    // The points seen now, and those of before that have left the image (still there, unseen)
+    // while they are ahead of the foot point.
+    const Eigen::Vector3f fwd = g.forward.cast<float>();
+    const std::vector<Eigen::Vector3f> hidden = project_points(track.pts, ctx.geometry, step).outside;
+    track.pts = c.pts;
+    for (const Eigen::Vector3f& X : hidden) {
+      if (fwd.dot(X) > -config_.keep_behind_m) track.pts.push_back(X);
+    }
     if (track.id == 0 && track.hits >= config_.confirm_frames) track.id = ids.next();
+    if (track.id == 0)
+      out.tentative_blockers.insert(out.tentative_blockers.end(), c.pts.begin(), c.pts.end());
     if (track.id != 0) {
       out.objects.push_back(to_object(c, track.id));
-      out.blockers.insert(out.blockers.end(), c.pts.begin(), c.pts.end());
-      const int step = std::max(1, config_.pixel_step);
-      for (const cv::Point2i& px : c.pixels) {
-        for (int dv = 0; dv < step; ++dv) {
-          for (int du = 0; du < step; ++du) out.pixels.push_back({{px.x + du, px.y + dv}, track.id});
-        }
-      }
+      out.blockers.insert(out.blockers.end(), track.pts.begin(), track.pts.end());
+      add_pixels(c.pixels, step, track.id, out);
     }
-    kept.push_back(track);
+    kept.push_back(std::move(track));
   }
   tracks_ = std::move(kept);
+  if (ctx.ground) {
+    for (const Track& t : tracks_) {
+      if (t.id != 0 && covers_foot_point(t.pts, *ctx.ground, 2 * config_.cell_m)) out.under_foot = true;
+    }
+  }
   return out;
 }
 

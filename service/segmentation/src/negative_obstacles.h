@@ -27,8 +27,15 @@ struct NegativeResult {
   std::vector<scene::SceneObject> objects;  ///< class negative, confirmed ones only
   /// Camera-frame points on the ground plane over the confirmed hazards: blockers of the free space.
   std::vector<Eigen::Vector3f> blockers;
+  /// ... and over this frame's candidates not yet confirmed: the free direction turns away from a
+  /// possible hole at once (a corridor turned for nothing costs little, one into a hole a fall).
+  std::vector<Eigen::Vector3f> tentative_blockers;
   /// Input-size pixels of the confirmed hazards with their object id (for the label image).
   std::vector<std::pair<cv::Point2i, int>> pixels;
+  /// The camera's foot point lies over a confirmed hazard (within the box of its points on the
+  /// ground, two cells from the nearest of them): the wearer stands at or over the hole, and every
+  /// way is blocked at 0 m.
+  bool under_foot = false;
 };
 
 /// \brief A box on the ground in the heading frame: forward and lateral (m) from the foot point.
@@ -37,6 +44,19 @@ struct GroundBox {
   /// Gap between two boxes (0 when they overlap), the larger of the two axes' gaps.
   float gap(const GroundBox& o) const;
 };
+
+/// \brief The pixels (top-left of their `step` block) of camera-frame points that project into the
+/// image, and the points themselves; the others in `outside`.
+struct Projected {
+  std::vector<cv::Point2i> pixels;
+  std::vector<Eigen::Vector3f> inside, outside;
+};
+Projected project_points(const std::vector<Eigen::Vector3f>& pts, const pipeline::RectifiedGeometry& g,
+                         int step);
+
+/// Whether the ground box of `pts`, grown by reach_m, holds the foot point and the nearest of them
+/// is within reach_m of it.
+bool covers_foot_point(const std::vector<Eigen::Vector3f>& pts, const GroundModel& g, float reach_m);
 
 /// \brief One hazard region of a frame, before validation.
 struct NegativeCandidate {
@@ -63,12 +83,20 @@ class NegativeDetector {
  private:
   struct Track {
     Eigen::Vector3f corners[4];  ///< the ground box's corners, camera frame of the last frame
-    int hits = 0;                ///< frames seen
-    int missed = 0;              ///< consecutive frames unseen
-    int id = 0;                  ///< 0 until confirmed
+    /// The crossing points P' of the hazard (camera frame of the last frame): the last sighting's
+    /// and those of earlier ones that have since left the image (the part of a hole under its
+    /// bottom edge, which the wearer is about to step into).
+    std::vector<Eigen::Vector3f> pts;
+    int hits = 0;     ///< frames seen
+    int missed = 0;   ///< consecutive frames unseen while in view
+    int leaving = 0;  ///< consecutive frames unseen while leaving the view
+    int id = 0;       ///< 0 until confirmed
   };
-  /// Moves the tracks into this frame and ages those not seen for too long.
+  /// Moves the tracks into this frame.
   void predict(const FrameContext& ctx);
+  /// Adds a confirmed track the candidates missed this frame to `out`: its points moved by the
+  /// camera's motion; as an object when enough of them are in the image.
+  void report_unseen(const Track& track, const FrameContext& ctx, NegativeResult& out) const;
 
   NegativeConfig config_;
   SceneVolume voi_;

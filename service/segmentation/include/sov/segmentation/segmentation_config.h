@@ -60,8 +60,18 @@ struct NegativeConfig {
   /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
   /// not come back at the same place.
   int max_confirm_gap_frames = 1;
-  /// Frames a reported negative obstacle may go unseen before it is dropped.
+  /// Frames a reported negative obstacle may go unseen before it is dropped. Meanwhile it is
+  /// still reported where the camera's motion moved it.
   int max_missed_frames = 3;
+  /// A reported hazard unseen while less than this share of its points projects into the image
+  /// is leaving the view (a hole passing under the image's bottom edge as the wearer nears it,
+  /// still listed while part of it is seen): it stays reported, and a free-space blocker when
+  /// wholly out of view, for up to max_leaving_frames frames.
+  float leaving_view_share = 0.5f;
+  int max_leaving_frames = 60;
+  /// A hazard's points that left the image are kept while they are less than this behind the
+  /// foot point: a corridor turned to the side starts beside them.
+  float keep_behind_m = 1.0f;
   /// Candidates of two frames are the same when their ground-plane boxes, moved by the camera's
   /// motion, are nearer than this (m).
   float match_distance_m = 0.4f;
@@ -69,6 +79,9 @@ struct NegativeConfig {
   /// A confirmed hazard's image box and label pixels also take the pixels of its cells (and their
   /// neighbours) that are more than this below the plane: the upper part of a pit's walls.
   float extent_below_m = 0.05f;
+  /// A candidate region grows by up to this many cells over the cells next to it whose samples
+  /// mostly lie between extent_below_m and below_m under the plane (negative_obstacles.cpp).
+  int grow_cells = 3;
   /// A pixel counts only when its match in the right image (u - disparity) is at least this far
   /// inside it: nearer the border the match is made against the padded border (a guess), and the
   /// bottom-left corner of the ground then falls away by 0.2-0.4 m in a few frames of a walk.
@@ -138,6 +151,11 @@ struct FreeSpaceConfig {
   /// as one near). The fused set holds only the confident points, about 40 % of one per 2x2 block
   /// on a thin branch 3.7 m ahead: 0.002 is about a 7 x 7 cm patch of it.
   float min_cell_area_m2 = 0.002f;
+  /// A corridor keeps this clear of a negative obstacle's crossing points on every side (its start
+  /// too): a hole's
+  /// rim is where the ground ends, and a hazard tracked out of view by the camera's motion drifts
+  /// by some centimetres.
+  float negative_margin_m = 0.10f;
   /// Input pixels a point of the segmentation set stands for along each axis (the fused model
   /// holds one point per 2x2 block).
   float model_pixel_px = 2.0f;
