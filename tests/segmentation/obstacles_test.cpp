@@ -111,6 +111,25 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, ATrunksSideSeenOnlyHighUpStaysWithTheTrunkNotWithItsBranch) {
+  // The trunk's side a little farther (another disparity bin) with its lower points missing (as
+  // the fused model often leaves them): its cells hang in the air with nothing near under them in
+  // the image, but the trunk stands right beside them; the branch reaches out over the path.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.2f, 0.0f, 2.1f, 3.0f});    // the trunk
+  scene.add({1.2f, 1.26f, 1.3f, 2.1f, 3.1f});   // its side, seen only high up
+  scene.add({0.2f, 1.0f, 1.4f, 1.55f, 2.98f});  // the branch
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 0.6, 0.05);
+  EXPECT_NEAR(objects[0].size[0], 0.8, 0.06);
+  EXPECT_FALSE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 1.13, 0.03);
+  EXPECT_GT(objects[1].size[0], 0.22);
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the

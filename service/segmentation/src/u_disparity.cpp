@@ -10,6 +10,8 @@ namespace {
 
 constexpr double kMinDepthM = 0.25;         // nearer points fall in the last disparity bin
 constexpr double kFartherDisparity = 0.85;  // the background is this much farther (disparity ratio)
+constexpr double kSupportDepthM = 0.3;      // standing points this near in depth can hold a cell up
+constexpr float kSupportGapM = 0.10f;       // ... when they reach this near under its lowest point
 
 /// Dilation then erosion of a CV_8U occupancy, in place.
 void close_occupancy(cv::Mat& occupancy, int dilate, int erode) {
@@ -36,6 +38,20 @@ bool free_below(const FrameContext& ctx, const fusion::SegmentationPoint& p) {
 }
 
 }  // namespace
+
+bool UDisparity::supported(int row, int col, float min_top_m, int r0, double bin_px, double fb, int rows,
+                           int cols, const int* standing) const {
+  // Disparity d = fb / z moves by d^2 dz / fb for a depth change dz.
+  const double d = (row + r0 + 0.5) * bin_px;
+  const int reach = static_cast<int>(std::ceil(d * d * kSupportDepthM / fb / bin_px));
+  for (int r = std::max(0, row - reach); r <= std::min(rows - 1, row + reach); ++r) {
+    for (int c = std::max(0, col - 1); c <= std::min(cols - 1, col + 1); ++c) {
+      const int k = r * cols + c;
+      if (standing[k] > 0 && top_[static_cast<std::size_t>(k)] >= min_top_m) return true;
+    }
+  }
+  return false;
+}
 
 std::vector<std::uint8_t> select_obstacle_points(const FrameContext& ctx, const ObstacleConfig& config,
                                                  const SceneVolume& voi) {
@@ -98,7 +114,9 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   standing_.create(rows, cols, CV_32S);
   count_.setTo(0);
   standing_.setTo(0);
-  lowest_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), -1);
+  const auto cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  lowest_.assign(cells, -1);
+  top_.assign(cells, -1.0f);
   auto* count = count_.ptr<int>();
   auto* standing = standing_.ptr<int>();
   for (std::size_t i = 0; i < n; ++i) {
@@ -107,6 +125,8 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     cell_[i] = k;
     ++count[k];
     if (!have_height || ctx.height[i] < config.head_height_lower_m) ++standing[k];
+    float& top = top_[static_cast<std::size_t>(k)];
+    top = std::max(top, have_height ? ctx.height[i] : 0.0f);
     int& low = lowest_[static_cast<std::size_t>(k)];
     if (have_height && (low < 0 || ctx.height[i] < ctx.height[static_cast<std::size_t>(low)])) {
       low = static_cast<int>(i);
@@ -115,13 +135,18 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
 
   // Two layers: standing cells (any point below the head-height edge) and hanging cells, those
   // whose lowest point has the background farther right under it in the image (not a wall's
-  // upper part seen over a box or at the image's edge).
+  // upper part seen over a box or at the image's edge) and no standing points of about the same
+  // column and depth reaching up to it (the side of a trunk whose lower points fell in the
+  // neighbouring disparity bin is the trunk's).
   const int min_cell = std::max(1, config.min_cell_points);
   std::vector<std::uint8_t> hanging(static_cast<std::size_t>(rows * cols), 0);
   for (int k = 0; k < rows * cols; ++k) {
     if (count[k] < min_cell || standing[k] != 0) continue;
     const int low = lowest_[static_cast<std::size_t>(k)];
-    hanging[static_cast<std::size_t>(k)] = low >= 0 && free_below(ctx, pts[static_cast<std::size_t>(low)]);
+    if (low < 0 || !free_below(ctx, pts[static_cast<std::size_t>(low)])) continue;
+    hanging[static_cast<std::size_t>(k)] =
+        !supported(k / cols, k % cols, ctx.height[static_cast<std::size_t>(low)] - kSupportGapM, r0, bin_px,
+                   fb, rows, cols, standing);
   }
   int offset = 0;
   out.region_hanging.clear();

@@ -35,8 +35,14 @@ class UDisparity {
                             const ObstacleConfig& config);
 
  private:
-  std::vector<int> cell_;    ///< per point: cell index, -1 none
+  std::vector<int> cell_;  ///< per point: cell index, -1 none
+  /// Is a standing cell of about the same column and depth (disparity row) as (row, col) as high
+  /// as min_top_m (its highest point above the ground)?
+  bool supported(int row, int col, float min_top_m, int r0, double bin_px, double fb, int rows, int cols,
+                 const int* standing) const;
+
   std::vector<int> lowest_;  ///< per cell: its lowest point, -1 none
+  std::vector<float> top_;   ///< per cell: its highest point's height, -1 none
   cv::Mat count_, standing_, occupied_, labels_;
 };
 
