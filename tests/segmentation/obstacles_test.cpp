@@ -248,5 +248,34 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
 }
 
+TEST(ObjectTracker, AGhostCarryingAPersonsLabelsDoesNotTakeItsIdFromThePerson) {
+  // A person crossing: its points are re-created every frame and carry no previous label, the
+  // small trail left where it was does. The person, overlapping its track, keeps the id.
+  ObjectTracker tracker{ObstacleConfig{}};
+  IdAllocator ids;
+  TrackCandidate person;
+  person.points = 2000;
+  person.box = {Eigen::Vector3f(0.0f, -0.2f, 2.5f), Eigen::Vector3f(0.45f, 1.4f, 2.9f)};
+  const int id = tracker.assign({person}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate moved = person;
+  moved.box.lo.x() += 0.1f;
+  moved.box.hi.x() += 0.1f;
+  TrackCandidate trail;
+  trail.points = 150;
+  trail.previous_id = id;
+  trail.previous_votes = 140;
+  trail.box = {Eigen::Vector3f(-0.1f, -0.3f, 2.4f), Eigen::Vector3f(0.08f, -0.1f, 2.7f)};
+  const auto next = tracker.assign({moved, trail}, Eigen::Isometry3d::Identity(), ids);
+  EXPECT_EQ(next.at(0), id);
+  EXPECT_NE(next.at(1), id);
+  // Alone, a region carrying the labels keeps the id.
+  ObjectTracker alone{ObstacleConfig{}};
+  const int first = alone.assign({person}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate same = person;
+  same.previous_id = first;
+  same.previous_votes = 1500;
+  EXPECT_EQ(alone.assign({same}, Eigen::Isometry3d::Identity(), ids).at(0), first);
+}
+
 }  // namespace
 }  // namespace sov::segmentation

@@ -47,7 +47,35 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return candidates[a].points > candidates[b].points; });
-  // 1. The labels the points carried, the regions with more points carrying theirs first.
+  // Each track's best match by geometry alone (most 3-D overlap, else the nearest centre).
+  std::vector<int> geometric(tracks_.size(), -1);
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    float best_iou = kMinTrackIou, best_dist = std::numeric_limits<float>::max();
+    const Eigen::Vector3f track_centre = 0.5f * (tracks_[t].box.lo + tracks_[t].box.hi);
+    const float reach =
+        config_.track_match_distance_m * (1.0f + kReachGrowthPerMissedFrame * tracks_[t].missed);
+    bool by_overlap = false;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (candidates[k].wall != tracks_[t].wall) continue;
+      const ObjectBox& b = candidates[k].box;
+      const float iou = box_iou_3d(b, tracks_[t].box);
+      if (iou >= best_iou) {
+        best_iou = iou;
+        geometric[t] = static_cast<int>(k);
+        by_overlap = true;
+        continue;
+      }
+      if (by_overlap) continue;
+      const float dist = (0.5f * (b.lo + b.hi) - track_centre).norm();
+      if (dist < reach && dist < best_dist) {
+        best_dist = dist;
+        geometric[t] = static_cast<int>(k);
+      }
+    }
+  }
+  // 1. The labels the points carried, the regions with more points carrying theirs first; but a
+  // region does not take an id that a larger region matches better by geometry (the trail a person
+  // crossing leaves in the labels is smaller than the person, whose re-created points carry none).
   std::vector<std::size_t> by_votes = order;
   std::stable_sort(by_votes.begin(), by_votes.end(), [&](std::size_t a, std::size_t b) {
     return candidates[a].previous_votes > candidates[b].previous_votes;
@@ -60,6 +88,11 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     }
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
       if (tracks_[t].id == c.previous_id && track_used[t] == 0) {
+        const int g = geometric[t];
+        if (g >= 0 && static_cast<std::size_t>(g) != k &&
+            candidates[static_cast<std::size_t>(g)].points > c.points) {
+          break;
+        }
         track_used[t] = 1;
         out[k] = c.previous_id;
         break;
