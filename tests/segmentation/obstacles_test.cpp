@@ -275,6 +275,25 @@ TEST(ObjectTracker, AGhostCarryingAPersonsLabelsDoesNotTakeItsIdFromThePerson) {
   same.previous_id = first;
   same.previous_votes = 1500;
   EXPECT_EQ(alone.assign({same}, Eigen::Isometry3d::Identity(), ids).at(0), first);
+  // A larger region carrying labels of its own nearer the smaller one's last place than the
+  // smaller one is now (a trunk beside its branch, whose points were found farther) takes nothing.
+  ObjectTracker pair{ObstacleConfig{}};
+  TrackCandidate trunk, branch;
+  trunk.points = 1000;
+  trunk.box = {Eigen::Vector3f(0.3f, 0.0f, 2.0f), Eigen::Vector3f(0.8f, 0.5f, 2.5f)};
+  branch.points = 100;
+  branch.box = {Eigen::Vector3f(0.0f, 0.0f, 2.0f), Eigen::Vector3f(0.2f, 0.2f, 2.2f)};
+  const auto pair_ids = pair.assign({trunk, branch}, Eigen::Isometry3d::Identity(), ids);
+  trunk.previous_id = pair_ids[0];
+  trunk.previous_votes = 900;
+  trunk.box.lo.x() = 0.0f;
+  branch.previous_id = pair_ids[1];
+  branch.previous_votes = 90;
+  branch.box.lo.z() += 0.6f;
+  branch.box.hi.z() += 0.6f;
+  const auto again = pair.assign({trunk, branch}, Eigen::Isometry3d::Identity(), ids);
+  EXPECT_EQ(again[0], pair_ids[0]);
+  EXPECT_EQ(again[1], pair_ids[1]);
 }
 
 }  // namespace

@@ -74,23 +74,26 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     }
   }
   // 1. The labels the points carried, the regions with more points carrying theirs first; but a
-  // region does not take an id that a larger region matches better by geometry (the trail a person
-  // crossing leaves in the labels is smaller than the person, whose re-created points carry none).
+  // region does not take an id that a larger region carrying no labels matches better by geometry
+  // (the trail a person crossing leaves in the labels is smaller than the person, whose re-created
+  // points carry none).
+  const auto carries_labels = [&](const TrackCandidate& c) {
+    return c.previous_id > 0 &&
+           static_cast<float>(c.previous_votes) >= config_.id_vote * static_cast<float>(c.points);
+  };
   std::vector<std::size_t> by_votes = order;
   std::stable_sort(by_votes.begin(), by_votes.end(), [&](std::size_t a, std::size_t b) {
     return candidates[a].previous_votes > candidates[b].previous_votes;
   });
   for (std::size_t k : by_votes) {
     const TrackCandidate& c = candidates[k];
-    if (c.previous_id <= 0 ||
-        static_cast<float>(c.previous_votes) < config_.id_vote * static_cast<float>(c.points)) {
-      continue;
-    }
+    if (!carries_labels(c)) continue;
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
       if (tracks_[t].id == c.previous_id && track_used[t] == 0) {
         const int g = geometric[t];
         if (g >= 0 && static_cast<std::size_t>(g) != k &&
-            candidates[static_cast<std::size_t>(g)].points > c.points) {
+            candidates[static_cast<std::size_t>(g)].points > c.points &&
+            !carries_labels(candidates[static_cast<std::size_t>(g)])) {
           break;
         }
         track_used[t] = 1;
