@@ -130,6 +130,24 @@ TEST(Obstacles, ATrunksSideSeenOnlyHighUpStaysWithTheTrunkNotWithItsBranch) {
   EXPECT_GT(objects[1].size[0], 0.22);
 }
 
+TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
+  // Stereo fattening leaves scattered points at the pole's depth beside it against the far
+  // background: above head_height_lower_m they hang in the air, but they cover a tenth of their box.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.12f, 0.0f, 2.1f, 3.0f});      // the pole
+  scene.add({0.5f, 0.85f, 1.2f, 1.9f, 3.0f}, 10);  // the halo
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_FALSE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 1.06, 0.03);
+  ObstacleConfig any_fill;
+  any_fill.head_height_min_fill = 0;
+  const auto all = objects_of(scene, any_fill);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[0].head_height);
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the

@@ -37,8 +37,10 @@ class SyntheticScene {
     ground_ = g;
   }
 
-  /// The front face's points, one a 2x2 block of pixels (as the fused model holds them).
-  void add(const FrontBox& b) {
+  /// The front face's points, one a 2x2 block of pixels (as the fused model holds them); with
+  /// keep_every > 1 only every keep_every-th of them (a sparse halo).
+  void add(const FrontBox& b, int keep_every = 1) {
+    int seen = 0;
     const double f = geometry_.f_px;
     for (int v = 1; v < geometry_.size.height; v += 2) {
       const double y = (v - geometry_.cy) / f * b.z;
@@ -46,7 +48,7 @@ class SyntheticScene {
       if (h < b.h0 || h > b.h1) continue;
       for (int u = 1; u < geometry_.size.width; u += 2) {
         const double x = (u - geometry_.cx) / f * b.z;
-        if (x < b.x0 || x > b.x1) continue;
+        if (x < b.x0 || x > b.x1 || seen++ % keep_every != 0) continue;
         fusion::SegmentationPoint p;
         p.p_cam = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), b.z);
         p.pixel = {u, v};

@@ -44,6 +44,13 @@ std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::
   return best;
 }
 
+/// The share of an object's image box its points' 2x2 blocks (the fused model's) cover.
+double fill(const scene::SceneObject& o, std::size_t points) {
+  constexpr double kBlockPixels = 4.0;
+  const double area = static_cast<double>(o.bbox[2] - o.bbox[0]) * static_cast<double>(o.bbox[3] - o.bbox[1]);
+  return area > 0 ? kBlockPixels * static_cast<double>(points) / area : 1.0;
+}
+
 }  // namespace
 
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
@@ -121,6 +128,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   for (std::size_t r = 0; r < members.size(); ++r) {
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
     scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
+    if (o.head_height && fill(o, members[r].size()) < config_.head_height_min_fill) continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);

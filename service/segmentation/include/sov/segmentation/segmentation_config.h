@@ -99,6 +99,12 @@ struct ObstacleConfig {
   float distance_percentile = 0.02f;
   /// Lower edge above the ground at which a white cane passes under an object.
   float head_height_lower_m = 0.9f;
+  /// A head-height object covers at least this share of its image box with its points (each the
+  /// fused model's 2x2 block): a sign or a branch is a surface seen whole; the sparse halo of
+  /// stereo fattening beside a pole or a person's head, hanging in the air, is not (on seed 11
+  /// true head-height detections fill a median 0.57 of their box, 90 % over 0.32; the false ones a
+  /// median 0.11).
+  float head_height_min_fill = 0.2f;
   /// A wall: its best-fit plane within this of vertical, at least this wide and this tall.
   float wall_max_tilt_deg = 20.0f;
   float wall_min_width_m = 1.5f;
