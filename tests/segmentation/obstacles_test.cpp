@@ -111,6 +111,43 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, ATrunksSideSeenOnlyHighUpStaysWithTheTrunkNotWithItsBranch) {
+  // The trunk's side a little farther (another disparity bin) with its lower points missing (as
+  // the fused model often leaves them): its cells hang in the air with nothing near under them in
+  // the image, but the trunk stands right beside them; the branch reaches out over the path.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.2f, 0.0f, 2.1f, 3.0f});    // the trunk
+  scene.add({1.2f, 1.26f, 1.3f, 2.1f, 3.1f});   // its side, seen only high up
+  scene.add({0.2f, 1.0f, 1.4f, 1.55f, 2.98f});  // the branch
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 0.6, 0.05);
+  EXPECT_NEAR(objects[0].size[0], 0.8, 0.06);
+  EXPECT_FALSE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 1.13, 0.03);
+  EXPECT_GT(objects[1].size[0], 0.22);
+}
+
+TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
+  // Stereo fattening leaves scattered points at the pole's depth beside it against the far
+  // background: above head_height_lower_m they hang in the air, but they cover a tenth of their box.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.12f, 0.0f, 2.1f, 3.0f});      // the pole
+  scene.add({0.5f, 0.85f, 1.2f, 1.9f, 3.0f}, 10);  // the halo
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_FALSE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 1.06, 0.03);
+  ObstacleConfig any_fill;
+  any_fill.head_height_min_fill = 0;
+  const auto all = objects_of(scene, any_fill);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[0].head_height);
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the
@@ -227,6 +264,54 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   ASSERT_EQ(ctx.superpixel_of((*ctx.points)[0].pixel), ctx.superpixel_of((*ctx.points)[1].pixel));
   refine_over_superpixels(ctx, selected, 2, point_region);
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
+}
+
+TEST(ObjectTracker, AGhostCarryingAPersonsLabelsDoesNotTakeItsIdFromThePerson) {
+  // A person crossing: its points are re-created every frame and carry no previous label, the
+  // small trail left where it was does. The person, overlapping its track, keeps the id.
+  ObjectTracker tracker{ObstacleConfig{}};
+  IdAllocator ids;
+  TrackCandidate person;
+  person.points = 2000;
+  person.box = {Eigen::Vector3f(0.0f, -0.2f, 2.5f), Eigen::Vector3f(0.45f, 1.4f, 2.9f)};
+  const int id = tracker.assign({person}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate moved = person;
+  moved.box.lo.x() += 0.1f;
+  moved.box.hi.x() += 0.1f;
+  TrackCandidate trail;
+  trail.points = 150;
+  trail.previous_id = id;
+  trail.previous_votes = 140;
+  trail.box = {Eigen::Vector3f(-0.1f, -0.3f, 2.4f), Eigen::Vector3f(0.08f, -0.1f, 2.7f)};
+  const auto next = tracker.assign({moved, trail}, Eigen::Isometry3d::Identity(), ids);
+  EXPECT_EQ(next.at(0), id);
+  EXPECT_NE(next.at(1), id);
+  // Alone, a region carrying the labels keeps the id.
+  ObjectTracker alone{ObstacleConfig{}};
+  const int first = alone.assign({person}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate same = person;
+  same.previous_id = first;
+  same.previous_votes = 1500;
+  EXPECT_EQ(alone.assign({same}, Eigen::Isometry3d::Identity(), ids).at(0), first);
+  // A larger region carrying labels of its own nearer the smaller one's last place than the
+  // smaller one is now (a trunk beside its branch, whose points were found farther) takes nothing.
+  ObjectTracker pair{ObstacleConfig{}};
+  TrackCandidate trunk, branch;
+  trunk.points = 1000;
+  trunk.box = {Eigen::Vector3f(0.3f, 0.0f, 2.0f), Eigen::Vector3f(0.8f, 0.5f, 2.5f)};
+  branch.points = 100;
+  branch.box = {Eigen::Vector3f(0.0f, 0.0f, 2.0f), Eigen::Vector3f(0.2f, 0.2f, 2.2f)};
+  const auto pair_ids = pair.assign({trunk, branch}, Eigen::Isometry3d::Identity(), ids);
+  trunk.previous_id = pair_ids[0];
+  trunk.previous_votes = 900;
+  trunk.box.lo.x() = 0.0f;
+  branch.previous_id = pair_ids[1];
+  branch.previous_votes = 90;
+  branch.box.lo.z() += 0.6f;
+  branch.box.hi.z() += 0.6f;
+  const auto again = pair.assign({trunk, branch}, Eigen::Isometry3d::Identity(), ids);
+  EXPECT_EQ(again[0], pair_ids[0]);
+  EXPECT_EQ(again[1], pair_ids[1]);
 }
 
 }  // namespace
