@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "ground_labels.h"
@@ -81,8 +81,8 @@ TEST(GroundPlane, RecoversAPitchedAndRolledGroundWithTheGravityPrior) {
 TEST(GroundPlane, FindsAPitchedGroundWithoutAPrior) {
   const auto g = geometry();
   const Eigen::Vector3d up = up_of(12 * kPi / 180, 0);
-  auto plane = fit_ground_plane(plane_disparity(g, up, 1.55), g, -Eigen::Vector3d::UnitY(), false, GroundConfig{},
-                                nullptr);
+  auto plane = fit_ground_plane(plane_disparity(g, up, 1.55), g, -Eigen::Vector3d::UnitY(), false,
+                                GroundConfig{}, nullptr);
   ASSERT_TRUE(plane.has_value());
   EXPECT_LT(angle_deg(plane->up, up), 0.05);
   EXPECT_NEAR(plane->d, 1.55, 0.005);

@@ -49,12 +49,14 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
     constexpr int kStep = 4;
     for (int v = kStep / 2; v < ctx.disparity->rows; v += kStep) {
       const float* drow = ctx.disparity->ptr<float>(v);
-      const int* srow = ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
+      const int* srow =
+          ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
       const double base = gm.up.y() * (v + 0.5 - geo.cy) * inv_f + gm.up.z();
       for (int u = kStep / 2; u < ctx.disparity->cols; u += kStep) {
         if (!(drow[u] > 0)) continue;
         const double h = (gm.up.x() * (u + 0.5 - geo.cx) * inv_f + base) * (fb / drow[u]) + gm.d;
-        const auto sp = static_cast<std::size_t>(srow[std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1)]);
+        const auto sp =
+            static_cast<std::size_t>(srow[std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1)]);
         ++counts[sp];
         if (std::abs(h) < config.inlier_m) ++votes[sp];
       }
