@@ -22,8 +22,10 @@
 namespace sov::pipeline {
 
 /// \brief Budgets and parameters of every stage (the paper's values are the defaults). The stages
-/// run one after another, so their budgets share the 66 ms of a frame at 15 fps (1280x720 on the
-/// device's 2 cores; `sov-bench` shows the medians and p95s against them).
+/// up to fusion share the 66 ms of a frame at 15 fps (1280x720 on the device's 2 cores; `sov-bench`
+/// shows the medians and p95s against them); segmentation's 10 ms (issue 4) comes on top, so one
+/// after another on one thread the six stages need 76 ms: 15 fps needs the stages overlapped on
+/// threads (the daemon's, issue 8) or the budgets cut.
 struct PipelineConfig {
   double rectify_budget_ms = 3.0;
   double disparity_budget_ms = 33.0;
