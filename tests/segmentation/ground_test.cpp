@@ -229,5 +229,35 @@ TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
   EXPECT_EQ(labels.at<std::uint16_t>(600, 1003), scene::kLabelNone);
 }
 
+TEST(GroundLabels, APreviousPixelAboveOrLeftOfTheImageCarriesNoLabel) {
+  // Points moved out of the previous image (pixel_prev above it, left of it, below it) vote only
+  // with their present height; the previous labels are never read outside the image.
+  FrameContext ctx;
+  ctx.geometry = geometry();
+  GroundModel gm;
+  gm.up = -Eigen::Vector3d::UnitY();
+  gm.d = 1.6;
+  gm.complete_frame();
+  ctx.ground = gm;
+  std::vector<fusion::SegmentationPoint> pts(3);
+  for (auto& p : pts) {
+    p.p_cam = Eigen::Vector3f(0, 1.6f - 0.5f, 3);  // 0.5 m up: not ground by its height
+    p.pixel = {600, 600};
+  }
+  pts[0].pixel_prev = {100.0f, -40.0f};
+  pts[1].pixel_prev = {-3.0f, 100.0f};
+  pts[2].pixel_prev = {100.0f, 5000.0f};
+  ctx.points = &pts;
+  ctx.superpixels = cv::Mat(90, 160, CV_32SC1, cv::Scalar(0));
+  ctx.superpixel_scale = 8;
+  ctx.superpixel_count = 1;
+  const cv::Mat previous(720, 1280, CV_16UC1, cv::Scalar(scene::kLabelGround));
+  ctx.previous_labels = &previous;
+  const auto sp = label_ground_points(ctx, GroundConfig{}, SceneVolume{});
+  ASSERT_EQ(sp.size(), 1u);
+  EXPECT_EQ(sp[0], 0) << "no point carried a ground label from outside the previous image";
+  for (std::uint8_t g : ctx.is_ground) EXPECT_EQ(g, 0);
+}
+
 }  // namespace
 }  // namespace sov::segmentation

@@ -32,7 +32,7 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
     const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
     ++counts[sp];
     bool ground = ctx.is_ground[i] != 0;
-    if (!ground && have_prev && pts[i].pixel_prev.x >= 0) {
+    if (!ground && have_prev && pts[i].pixel_prev.x >= 0 && pts[i].pixel_prev.y >= 0) {
       const int u = static_cast<int>(pts[i].pixel_prev.x + 0.5f),
                 v = static_cast<int>(pts[i].pixel_prev.y + 0.5f);
       if (u < prev->cols && v < prev->rows) ground = prev->at<std::uint16_t>(v, u) == scene::kLabelGround;
