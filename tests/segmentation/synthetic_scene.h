@@ -116,11 +116,12 @@ class SyntheticScene {
     ctx.points = &points_;
     ctx.ground = ground_;
     if (!disparity_.empty()) ctx.disparity = &disparity_;
+    const scene::VoiMembership in_volume = ground_.volume(voi);
     for (const auto& p : points_) {
       const float h = ground_.height(p.p_cam);
       ctx.height.push_back(h);
       ctx.is_ground.push_back(std::abs(h) < 0.15f ? 1 : 0);
-      ctx.in_voi.push_back(ground_.in_volume(p.p_cam, voi) ? 1 : 0);
+      ctx.in_voi.push_back(in_volume.contains(p.p_cam.x(), p.p_cam.y(), p.p_cam.z()) ? 1 : 0);
     }
     return ctx;
   }

@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 
 #include "sov/fusion/fusion_stages.h"
+#include "sov/scene/scene_frame.h"
+#include "sov/scene/volume_of_interest.h"
 #include "sov/segmentation/segmentation_config.h"
 #include "sov/stage/frames.h"
 
@@ -30,8 +32,16 @@ struct GroundModel {
   }
   /// Builds forward and right from up.
   void complete_frame();
-  /// In the VOI (forward, lateral, height relative to the foot point)?
-  bool in_volume(const Eigen::Vector3f& X, const SceneVolume& voi) const;
+  /// The plane in the scene log's terms (normal up, d = camera height).
+  scene::GroundPlane plane() const {
+    scene::GroundPlane p;
+    for (int k = 0; k < 3; ++k) p.normal[k] = up[k];
+    p.d = d;
+    p.camera_height_m = d;
+    return p;
+  }
+  /// Membership in the VOI above this plane (the simulator's and the evaluation's definition).
+  scene::VoiMembership volume(const SceneVolume& voi) const { return scene::VoiMembership(plane(), voi); }
 };
 
 /// \brief The segmentation set of a frame, as arrays, with what the ground step found.

@@ -15,11 +15,12 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
   ctx.in_voi.assign(n, 1);
   if (!ctx.ground) return {};
   const GroundModel& g = *ctx.ground;
+  const scene::VoiMembership in_volume = g.volume(voi);
   for (std::size_t i = 0; i < n; ++i) {
     const float h = g.height(pts[i].p_cam);
     ctx.height[i] = h;
     ctx.is_ground[i] = std::abs(h) < config.inlier_m ? 1 : 0;
-    ctx.in_voi[i] = g.in_volume(pts[i].p_cam, voi) ? 1 : 0;
+    ctx.in_voi[i] = in_volume.contains(pts[i].p_cam.x(), pts[i].p_cam.y(), pts[i].p_cam.z()) ? 1 : 0;
   }
   if (ctx.superpixels.empty() || ctx.superpixel_count <= 0) return {};
   // The vote: a point is for the ground when it fits the plane now or was ground in the previous

@@ -79,12 +79,6 @@ void GroundModel::complete_frame() {
   right = forward.cross(up);
 }
 
-bool GroundModel::in_volume(const Eigen::Vector3f& X, const SceneVolume& voi) const {
-  const Eigen::Vector3d P = X.cast<double>();
-  const double h = height(P), f = forward.dot(P), l = right.dot(P);
-  return f >= 0 && f <= voi.forward_m && std::abs(l) <= voi.half_width_m && h >= -voi.down_m && h <= voi.up_m;
-}
-
 std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                                             const Eigen::Vector3d& up_prior, bool narrow,
                                             const GroundConfig& config, int* inliers) {

@@ -37,14 +37,6 @@ void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGe
   }
 }
 
-scene::GroundPlane to_scene(const GroundModel& g) {
-  scene::GroundPlane out;
-  for (int k = 0; k < 3; ++k) out.normal[k] = g.up[k];
-  out.d = g.d;
-  out.camera_height_m = g.d;
-  return out;
-}
-
 }  // namespace
 
 struct SegmentationStage::Impl {
@@ -113,7 +105,7 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
       m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
   ctx.ground = ge.plane;
   out.ground_measured = ge.source == GroundSource::kMeasured;
-  if (ge.plane) out.ground = to_scene(*ge.plane);
+  if (ge.plane) out.ground = ge.plane->plane();
 
   if (in.fused == nullptr || in.fused->model_reset) {
     m.frames_since_model_start = 0;

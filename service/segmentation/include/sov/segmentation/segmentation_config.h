@@ -2,16 +2,14 @@
 // \brief Parameters of the scene segmentation (the paper's section 3.3; its values are the
 // defaults where it gives them).
 
+#include "sov/scene/volume_of_interest.h"
+
 namespace sov::segmentation {
 
-/// \brief The volume of interest in the heading frame at the camera's foot point (forward = the
-/// optical axis projected on the ground, up = the ground normal), as the simulator's ground truth.
-struct SceneVolume {
-  float forward_m = 5.0f;     ///< 0..forward_m ahead (10 m is the other common setting)
-  float half_width_m = 2.5f;  ///< |lateral| <= this
-  float down_m = 2.0f;        ///< height above the ground >= -down_m
-  float up_m = 2.2f;          ///< height above the ground <= up_m
-};
+/// \brief The volume of interest in the heading frame at the camera's foot point: the one the
+/// simulator's ground truth and the evaluation use (5 m ahead by default, 10 m the other common
+/// setting).
+using SceneVolume = scene::VolumeOfInterest;
 
 struct GroundConfig {
   /// Points within this of the plane are ground (the paper: 0.15 m).
