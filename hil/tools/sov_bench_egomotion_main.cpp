@@ -144,8 +144,7 @@ int main(int argc, char** argv) {
 
   std::size_t n = rec->frame_count();
   if (*frames_opt) n = std::min<std::size_t>(n, static_cast<std::size_t>(**frames_opt));
-  const std::vector<recording::ImuSample>& imu = rec->imu();
-  std::size_t next_imu = 0;
+  recording::ImuSlicer imu(rec->imu());
   std::vector<double> ms, cpu;
   std::map<pipeline::MotionSource, int> sources;
   double confidence_sum = 0;
@@ -159,8 +158,7 @@ int main(int argc, char** argv) {
     pipeline::StereoFrame sf{images->t, static_cast<std::int64_t>(i), images->left, images->right, {}};
     // The first frame gets the samples of the second before it, later ones those of (prev t, t].
     const TimestampNs from = i == 0 ? images->t - 1'000'000'000 : rec->frame(i - 1).t;
-    while (next_imu < imu.size() && imu[next_imu].t <= from) ++next_imu;
-    while (next_imu < imu.size() && imu[next_imu].t <= images->t) sf.imu.push_back(imu[next_imu++]);
+    sf.imu = imu.next(from, images->t);
     auto rect = rectify.process(sf);
     if (!rect) {
       std::cerr << "sov-bench-egomotion: frame " << i << ": " << rect.error().message << "\n";

@@ -154,8 +154,7 @@ int main(int argc, char** argv) {
 
   FrameFigures total;
   std::size_t frames_without_gt = 0, frames_without_plane = 0, frames_scored = 0, objects = 0;
-  const std::vector<recording::ImuSample>& imu = rec->imu();
-  std::size_t next_imu = 0;
+  recording::ImuSlicer imu(rec->imu());
   TimestampNs previous_t = std::numeric_limits<TimestampNs>::min();
   for (std::size_t i = 0; i < rec->frame_count(); ++i) {
     auto images = rec->load_frame(i);
@@ -163,8 +162,7 @@ int main(int argc, char** argv) {
     pipeline::StereoFrame frame{
         images->t, static_cast<std::int64_t>(i), std::move(images->left), std::move(images->right), {}};
     // The IMU samples of (previous frame, this frame], as replay hands them to the pipeline.
-    while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
-    while (next_imu < imu.size() && imu[next_imu].t <= frame.t) frame.imu.push_back(imu[next_imu++]);
+    frame.imu = imu.next(previous_t, frame.t);
     previous_t = frame.t;
     const pipeline::PipelineOutput out = pipe.process(frame);
 

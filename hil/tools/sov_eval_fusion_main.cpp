@@ -226,8 +226,7 @@ int main(int argc, char** argv) {
   eval::DepthDeviation single_total;
   std::size_t motion_failures = 0;
 
-  const std::vector<recording::ImuSample>& imu = rec->imu();
-  std::size_t next_imu = 0;
+  recording::ImuSlicer imu(rec->imu());
   TimestampNs previous_t = std::numeric_limits<TimestampNs>::min();
   Eigen::Isometry3d T_world_prev = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < n; ++i) {
@@ -239,8 +238,7 @@ int main(int argc, char** argv) {
     sf.left = images->left;
     sf.right = images->right;
     // The IMU samples of (previous frame, this frame], as replay hands them to the pipeline.
-    while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
-    while (next_imu < imu.size() && imu[next_imu].t <= sf.t) sf.imu.push_back(imu[next_imu++]);
+    sf.imu = imu.next(previous_t, sf.t);
     previous_t = sf.t;
     pipeline::FrameTimings timings;
     auto rect = runner.run(rectify, sf, timings);

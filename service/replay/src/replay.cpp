@@ -22,8 +22,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
       options.max_frames < 0
           ? reader->frame_count()
           : std::min<std::size_t>(reader->frame_count(), static_cast<std::size_t>(options.max_frames));
-  const std::vector<recording::ImuSample>& imu = reader->imu();
-  std::size_t next_imu = 0;
+  recording::ImuSlicer imu(reader->imu());
   TimestampNs previous_t = std::numeric_limits<TimestampNs>::min();
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < n; ++i) {
@@ -32,8 +31,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
     pipeline::StereoFrame frame{
         images->t, static_cast<std::int64_t>(i), std::move(images->left), std::move(images->right), {}};
     // The IMU samples of (previous frame, this frame]: what the daemon's IMU thread delivers.
-    while (next_imu < imu.size() && imu[next_imu].t <= previous_t) ++next_imu;
-    while (next_imu < imu.size() && imu[next_imu].t <= frame.t) frame.imu.push_back(imu[next_imu++]);
+    frame.imu = imu.next(previous_t, frame.t);
     previous_t = frame.t;
     pipeline::PipelineOutput out = pipe.process(frame);
     if (out.scene.health != Health::kOk) ++summary.frames_not_ok;

@@ -45,6 +45,23 @@ struct StereoImages {
   cv::Mat right;
 };
 
+/// \brief Hands out a time-ordered IMU stream frame by frame: the samples of (after, upto], as the
+/// daemon's IMU thread delivers them to the pipeline. Calls must come with increasing times.
+class ImuSlicer {
+ public:
+  explicit ImuSlicer(const std::vector<ImuSample>& imu) : imu_(imu) {}
+  std::vector<ImuSample> next(TimestampNs after, TimestampNs upto) {
+    std::vector<ImuSample> out;
+    while (next_ < imu_.size() && imu_[next_].t <= after) ++next_;
+    while (next_ < imu_.size() && imu_[next_].t <= upto) out.push_back(imu_[next_++]);
+    return out;
+  }
+
+ private:
+  const std::vector<ImuSample>& imu_;
+  std::size_t next_ = 0;
+};
+
 /// \brief Reads a recording folder.
 class RecordingReader {
  public:
