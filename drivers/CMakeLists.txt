@@ -1,1 +1,2 @@
-# populated by later issues
+# Device drivers: each device behind one interface with a real backend and a fake (CONVENTIONS.md).
+add_subdirectory(belt)
