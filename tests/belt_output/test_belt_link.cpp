@@ -1,0 +1,303 @@
+#include <gtest/gtest.h>
+
+#include "fake_transport.h"
+#include "sov/belt_output/belt_link.h"
+
+namespace sov::belt_output {
+namespace {
+
+using std::chrono::milliseconds;
+using testing::FakeTransport;
+
+const Clock::time_point kT0 = Clock::time_point(std::chrono::seconds(1000));
+
+belt::SceneFrame scene_with(std::uint8_t objects, std::uint8_t alerts = 0) {
+  belt::SceneFrame s;
+  s.mode = belt::Mode::kWalk;
+  s.alerts = alerts;
+  s.object_count = objects;
+  for (std::uint8_t i = 0; i < objects; ++i) s.objects[i].id = static_cast<std::uint16_t>(i + 1);
+  return s;
+}
+
+struct Rig {
+  explicit Rig(BeltLinkConfig c = {}) {
+    auto t = std::make_unique<FakeTransport>();
+    fake = t.get();
+    link = std::make_unique<BeltLink>(std::move(t), c);
+  }
+  FakeTransport* fake;
+  std::unique_ptr<BeltLink> link;
+};
+
+BeltLinkConfig no_config() {
+  BeltLinkConfig c;
+  c.belt_config.reset();
+  return c;
+}
+
+TEST(BeltLink, LinkUpSendsHeartbeatThenConfigThenScene) {
+  Rig r;
+  r.link->submit(scene_with(2), kT0);
+  r.link->service(kT0 + milliseconds(5));
+  ASSERT_EQ(r.fake->sent.size(), 3u);
+  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kHeartbeat);
+  EXPECT_EQ(r.fake->sent[0].message.heartbeat.state, belt::HostState::kRunning);
+  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kConfig);
+  EXPECT_EQ(r.fake->sent[1].message.config, belt::Config{});
+  EXPECT_EQ(r.fake->sent[2].message.type, belt::MsgType::kScene);
+  EXPECT_EQ(r.fake->sent[2].message.scene.age_ms, 5);  // capture -> send
+  EXPECT_EQ(r.fake->sent[2].message.scene.object_count, 2);
+  // One sequence counter for every frame the host sends.
+  EXPECT_EQ(r.fake->sent[1].message.seq, static_cast<std::uint16_t>(r.fake->sent[0].message.seq + 1));
+  EXPECT_EQ(r.fake->sent[2].message.seq, static_cast<std::uint16_t>(r.fake->sent[1].message.seq + 1));
+  EXPECT_EQ(r.link->counters().scenes_sent, 1u);
+  EXPECT_EQ(r.link->counters().link_ups, 1u);
+}
+
+TEST(BeltLink, RateLimitsScenesAndTheLatestReplacesTheUnsent) {
+  Rig r(no_config());
+  // A pipeline at 100 Hz for one second; the default limit is 15 Hz.
+  for (int ms = 0; ms < 1000; ms += 10) {
+    const Clock::time_point now = kT0 + milliseconds(ms);
+    r.link->submit(scene_with(1), now);
+    r.link->service(now);
+  }
+  const auto scenes = r.fake->of(belt::MsgType::kScene);
+  EXPECT_EQ(scenes.size(), 15u);
+  for (std::size_t i = 1; i < scenes.size(); ++i) {
+    EXPECT_GE(scenes[i]->at - scenes[i - 1]->at, milliseconds(60));
+    EXPECT_EQ(scenes[i]->message.scene.age_ms, 0);  // always the newest scene, never a queued one
+  }
+  EXPECT_EQ(r.link->counters().scenes_submitted, 100u);
+  EXPECT_EQ(r.link->counters().scenes_sent + r.link->counters().scenes_replaced + 1, 100u);
+}
+
+TEST(BeltLink, KeepsTheAverageRateWhenTheInputMatchesIt) {
+  Rig r(no_config());
+  // Recording timestamps at 15 Hz, integer nanoseconds: 66666667, 66666666, ...
+  for (int i = 0; i < 60; ++i) {
+    const Clock::time_point now = kT0 + std::chrono::nanoseconds(i * 1'000'000'000LL / 15);
+    r.link->submit(scene_with(1), now);
+    r.link->service(now);
+  }
+  EXPECT_EQ(r.link->counters().scenes_sent, 60u);
+  EXPECT_EQ(r.link->counters().scenes_replaced, 0u);
+}
+
+TEST(BeltLink, ANewAlertGoesOutAtOnceAheadOfTheRateLimit) {
+  Rig r(no_config());
+  r.link->submit(scene_with(1), kT0);
+  r.link->service(kT0);
+  r.link->submit(scene_with(1), kT0 + milliseconds(10));
+  r.link->service(kT0 + milliseconds(10));
+  EXPECT_EQ(r.fake->of(belt::MsgType::kScene).size(), 1u);  // held back by the rate limit
+  r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(20));
+  r.link->service(kT0 + milliseconds(20));
+  auto scenes = r.fake->of(belt::MsgType::kScene);
+  ASSERT_EQ(scenes.size(), 2u);
+  EXPECT_EQ(scenes[1]->message.scene.alerts, belt::kAlertDropAhead);
+  EXPECT_EQ(r.link->counters().alert_scenes, 1u);
+  // The same alert again is not new: the rate limit applies.
+  r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(30));
+  r.link->service(kT0 + milliseconds(30));
+  EXPECT_EQ(r.fake->of(belt::MsgType::kScene).size(), 2u);
+}
+
+TEST(BeltLink, AnAlertSceneOvertakesTheHeartbeat) {
+  Rig r(no_config());
+  r.link->submit(scene_with(1, belt::kAlertHeadHeight), kT0);
+  r.link->service(kT0);
+  ASSERT_GE(r.fake->sent.size(), 2u);
+  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kScene);
+  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kHeartbeat);
+}
+
+TEST(BeltLink, DropsScenesOlderThan200Ms) {
+  Rig r(no_config());
+  r.link->service(kT0);
+  r.link->submit(scene_with(1), kT0 - milliseconds(50));
+  r.link->service(kT0 + milliseconds(151));  // 201 ms after capture
+  EXPECT_TRUE(r.fake->of(belt::MsgType::kScene).empty());
+  EXPECT_EQ(r.link->counters().scenes_stale, 1u);
+  r.link->submit(scene_with(1), kT0 - milliseconds(50));
+  r.link->service(kT0 + milliseconds(150));  // exactly 200 ms: still sent
+  ASSERT_EQ(r.fake->of(belt::MsgType::kScene).size(), 1u);
+  EXPECT_EQ(r.fake->of(belt::MsgType::kScene)[0]->message.scene.age_ms, 200);
+}
+
+TEST(BeltLink, HeartbeatsEvery200MsWithOrWithoutScenes) {
+  Rig r(no_config());
+  Clock::time_point now = kT0;
+  r.link->service(now);
+  // No scenes for 2 s, waking only when the link asks to.
+  while (now < kT0 + std::chrono::seconds(2)) {
+    now = r.link->next_deadline(now);
+    r.link->service(now);
+  }
+  const auto hbs = r.fake->of(belt::MsgType::kHeartbeat);
+  EXPECT_EQ(hbs.size(), 11u);  // t = 0, 200, ..., 2000 ms
+  for (std::size_t i = 1; i < hbs.size(); ++i) EXPECT_EQ(hbs[i]->at - hbs[i - 1]->at, milliseconds(200));
+  EXPECT_EQ(r.fake->sent.size(), hbs.size());
+}
+
+TEST(BeltLink, ReadsTheBeltStatusAndReportsHealth) {
+  Rig r(no_config());
+  r.link->service(kT0);
+  EXPECT_EQ(r.link->health(kT0).health, Health::kOk);  // just up: the status is not due yet
+  belt::BeltStatus st;
+  st.fw_major = 1;
+  st.fw_minor = 4;
+  st.actuator_count = 16;
+  st.spacing_cdeg = 2250;
+  st.first_azimuth_cdeg = -18000;
+  st.battery_mv = 3900;
+  st.battery_percent = 80;
+  r.fake->queue_from_belt(1, st);
+  r.link->service(kT0 + milliseconds(50));
+  ASSERT_TRUE(r.link->belt_status());
+  EXPECT_EQ(*r.link->belt_status(), st);
+  EXPECT_EQ(r.link->counters().statuses_received, 1u);
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(3050)).health, Health::kOk);
+  const LinkHealth silent = r.link->health(kT0 + milliseconds(3051));
+  EXPECT_EQ(silent.health, Health::kDegraded);
+  EXPECT_EQ(silent.reason, "no status from the belt");
+  st.motor_faults = 0x4;
+  r.fake->queue_from_belt(2, st);
+  r.link->service(kT0 + milliseconds(3100));
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(3100)).reason, "motor fault");
+  r.fake->set_up(false);
+  r.link->service(kT0 + milliseconds(3200));
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(3200)).health, Health::kFault);
+}
+
+TEST(BeltLink, GarbageFromTheBeltIsCountedNotFatal) {
+  Rig r(no_config());
+  r.link->service(kT0);
+  belt::Heartbeat echo;  // a host -> belt type coming back
+  r.fake->queue_from_belt(1, echo);
+  std::vector<std::uint8_t> bad_value(belt::kMaxFrameSize);
+  belt::Ack ack;
+  bad_value.resize(belt::encode(2, ack, bad_value).value);
+  bad_value[2] = 2;  // version 2: CRC now wrong as well
+  r.fake->inbox.push_back(bad_value);
+  r.link->service(kT0 + milliseconds(10));
+  EXPECT_EQ(r.link->counters().rx_unexpected, 1u);
+  EXPECT_EQ(r.link->counters().rx_undecodable, 1u);
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(10)).health, Health::kOk);
+}
+
+TEST(BeltLink, ConfigIsRetransmittedUntilAcknowledged) {
+  Rig r;
+  r.link->service(kT0);
+  ASSERT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 1u);
+  r.link->service(kT0 + milliseconds(249));
+  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 1u);
+  r.link->service(kT0 + milliseconds(250));
+  const auto configs = r.fake->of(belt::MsgType::kConfig);
+  ASSERT_EQ(configs.size(), 2u);
+  belt::Ack ack;
+  ack.acked_type = static_cast<std::uint8_t>(belt::MsgType::kConfig);
+  ack.acked_seq = configs[1]->message.seq;
+  r.fake->queue_from_belt(9, ack);
+  r.link->service(kT0 + milliseconds(260));
+  EXPECT_TRUE(r.link->config_acknowledged());
+  r.link->service(kT0 + milliseconds(2000));
+  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 2u);
+  EXPECT_EQ(r.link->counters().config_retransmits, 1u);
+}
+
+TEST(BeltLink, AnUnacknowledgedConfigGivesUpAfterThreeRetries) {
+  Rig r;
+  for (int ms = 0; ms <= 2000; ms += 10) r.link->service(kT0 + milliseconds(ms));
+  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 4u);
+  EXPECT_FALSE(r.link->config_acknowledged());
+  belt::BeltStatus st;
+  r.fake->queue_from_belt(1, st);
+  r.link->service(kT0 + milliseconds(2010));
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(2010)).reason, "config not accepted");
+}
+
+TEST(BeltLink, AnIncompatibleBeltGetsHeartbeatsOnly) {
+  Rig r;
+  r.link->service(kT0);
+  belt::BeltStatus st;
+  st.proto_min = 2;
+  st.proto_max = 3;
+  r.fake->queue_from_belt(1, st);
+  r.fake->sent.clear();
+  for (int ms = 10; ms <= 1000; ms += 10) {
+    r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(ms));
+    r.link->service(kT0 + milliseconds(ms));
+  }
+  EXPECT_FALSE(r.link->belt_compatible());
+  EXPECT_TRUE(r.fake->of(belt::MsgType::kScene).empty());
+  EXPECT_TRUE(r.fake->of(belt::MsgType::kConfig).empty());
+  EXPECT_EQ(r.fake->of(belt::MsgType::kHeartbeat).size(), 5u);
+  EXPECT_GT(r.link->counters().scenes_blocked, 0u);
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(1000)).reason, "belt firmware incompatible");
+}
+
+TEST(BeltLink, SendFailuresAreCountedAndDegradeTheLink) {
+  Rig r(no_config());
+  r.link->service(kT0);
+  r.fake->fail_sends = true;
+  r.link->submit(scene_with(1), kT0 + milliseconds(100));
+  r.link->service(kT0 + milliseconds(100));
+  EXPECT_EQ(r.link->counters().send_failures, 1u);
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(100)).reason, "send failing");
+  r.fake->fail_sends = false;
+  r.link->service(kT0 + milliseconds(200));  // the heartbeat goes
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(200)).health, Health::kOk);
+}
+
+TEST(BeltLink, LinkDownHoldsOnlyTheLatestSceneAndReconnectStartsOver) {
+  Rig r;
+  r.link->service(kT0);
+  r.fake->set_up(false);
+  r.link->submit(scene_with(1), kT0 + milliseconds(100));
+  r.link->service(kT0 + milliseconds(100));
+  r.link->submit(scene_with(3), kT0 + milliseconds(150));
+  r.link->service(kT0 + milliseconds(150));
+  EXPECT_EQ(r.link->counters().scenes_replaced, 1u);
+  EXPECT_EQ(r.link->next_deadline(kT0 + milliseconds(150)), kT0 + milliseconds(350));
+  r.fake->sent.clear();
+  r.fake->set_up(true);
+  r.link->service(kT0 + milliseconds(200));
+  ASSERT_EQ(r.fake->sent.size(), 3u);
+  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kHeartbeat);
+  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kConfig);
+  EXPECT_EQ(r.fake->sent[2].message.scene.object_count, 3);
+  EXPECT_EQ(r.link->counters().link_ups, 2u);
+}
+
+TEST(BeltLink, StopSendsAStoppingHeartbeat) {
+  Rig r(no_config());
+  r.link->service(kT0);
+  r.link->stop(kT0 + milliseconds(10));
+  ASSERT_EQ(r.fake->sent.size(), 2u);
+  EXPECT_EQ(r.fake->sent[1].message.heartbeat.state, belt::HostState::kStopping);
+}
+
+TEST(BeltLink, ObserverSeesEveryFrameSent) {
+  Rig r(no_config());
+  std::vector<SentFrame> seen;
+  std::vector<std::vector<std::uint8_t>> bytes;
+  r.link->set_sent_observer([&](const SentFrame& f) {
+    seen.push_back(f);
+    bytes.emplace_back(f.bytes.begin(), f.bytes.end());
+  });
+  r.link->submit(scene_with(2, belt::kAlertPathBlocked), kT0 - milliseconds(20));
+  r.link->service(kT0);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].type, belt::MsgType::kScene);
+  EXPECT_EQ(seen[0].capture, kT0 - milliseconds(20));
+  EXPECT_EQ(seen[0].object_count, 2);
+  EXPECT_EQ(seen[0].alerts, belt::kAlertPathBlocked);
+  EXPECT_EQ(bytes[0], r.fake->sent[0].bytes);
+  EXPECT_EQ(seen[1].type, belt::MsgType::kHeartbeat);
+  EXPECT_FALSE(seen[1].capture);
+}
+
+}  // namespace
+}  // namespace sov::belt_output
