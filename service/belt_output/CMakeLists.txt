@@ -8,4 +8,5 @@ sov_add_component(sov_belt_output
     src/belt_link.cpp
     src/recording_transport.cpp
     src/belt_log.cpp
+    src/wire_cost.cpp
   PUBLIC_DEPS sov_scene sov_belt_link sov_belt_protocol sov_common)

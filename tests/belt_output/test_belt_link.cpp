@@ -141,6 +141,17 @@ TEST(BeltLink, HeartbeatsEvery200MsWithOrWithoutScenes) {
   EXPECT_EQ(r.fake->sent.size(), hbs.size());
 }
 
+TEST(BeltLink, AdvanceToSendsWhatFellDueInBetween) {
+  Rig r;
+  r.link->advance_to(kT0);
+  r.link->advance_to(kT0 + milliseconds(450));  // a slow pipeline: nothing submitted for 450 ms
+  std::vector<Clock::time_point> hb, cfg;
+  for (const auto* s : r.fake->of(belt::MsgType::kHeartbeat)) hb.push_back(s->at);
+  for (const auto* s : r.fake->of(belt::MsgType::kConfig)) cfg.push_back(s->at);
+  EXPECT_EQ(hb, (std::vector<Clock::time_point>{kT0, kT0 + milliseconds(200), kT0 + milliseconds(400)}));
+  EXPECT_EQ(cfg, (std::vector<Clock::time_point>{kT0, kT0 + milliseconds(250)}));
+}
+
 TEST(BeltLink, ReadsTheBeltStatusAndReportsHealth) {
   Rig r(no_config());
   r.link->service(kT0);

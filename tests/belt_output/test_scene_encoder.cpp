@@ -140,18 +140,31 @@ TEST(SceneEncoder, ConfidenceFollowsFrameHealth) {
   EXPECT_LT(enc.encode(f).objects[0].confidence, 128);
 }
 
+scene::SceneObject moving_at(int id, double azimuth_deg, double distance_m) {
+  scene::SceneObject o = object_at(id, azimuth_deg, distance_m);
+  o.dynamic = true;
+  return o;
+}
+
 TEST(SceneEncoder, ClosingSpeedFromConsecutiveFramesGivesApproaching) {
   SceneEncoder enc;
   const TimestampNs dt = 66'666'667;  // 15 Hz
-  belt::SceneFrame b = enc.encode(frame_with({object_at(7, 0, 4.0)}, 1'000'000'000));
+  belt::SceneFrame b = enc.encode(frame_with({moving_at(7, 0, 4.0), object_at(8, 5, 4.0)}, 1'000'000'000));
   EXPECT_EQ(b.alerts & belt::kAlertApproaching, 0);  // first sighting: speed unknown
+  ASSERT_EQ(b.objects[0].id, 7);
   const std::uint8_t still_urgency = b.objects[0].urgency;
-  // 2 m/s towards the wearer: 4.0 -> 3.8667 m in one frame, time to contact < 2 s.
-  b = enc.encode(frame_with({object_at(7, 0, 4.0 - 2.0 * 0.0666667)}, 1'000'000'000 + dt));
+  // Both 2 m/s closer (the person walks, the wearer walks to the box): 4.0 -> 3.8667 m in one frame,
+  // time to contact < 2 s; only the moving one is "approaching", both get more urgent.
+  const double d1 = 4.0 - 2.0 * 0.0666667;
+  b = enc.encode(frame_with({moving_at(7, 0, d1), object_at(8, 5, d1)}, 1'000'000'000 + dt));
   ASSERT_TRUE(enc.closing_speed_mps(7));
   EXPECT_NEAR(*enc.closing_speed_mps(7), 2.0, 1e-3);
+  EXPECT_NEAR(*enc.closing_speed_mps(8), 2.0, 1e-3);
   EXPECT_EQ(b.alerts & belt::kAlertApproaching, belt::kAlertApproaching);
   EXPECT_GT(b.objects[0].urgency, still_urgency);
+  EXPECT_GT(b.objects[1].urgency, still_urgency);
+  b = enc.encode(frame_with({object_at(8, 5, d1 - 2.0 * 0.0666667)}, 1'000'000'000 + 2 * dt));
+  EXPECT_EQ(b.alerts & belt::kAlertApproaching, 0);
   // After a gap longer than max_track_gap_s the old sighting is not used.
   b = enc.encode(frame_with({object_at(7, 0, 3.0)}, 3'000'000'000));
   EXPECT_FALSE(enc.closing_speed_mps(7));

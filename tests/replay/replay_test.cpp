@@ -1,8 +1,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sov/belt/protocol.hpp"
 #include "sov/datasets/import.h"
 #include "sov/eval/disparity_metrics.h"
 #include "sov/replay/replay.h"
@@ -110,6 +112,68 @@ TEST(SovdReplay, MaxFramesStopsEarly) {
                                    tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines_of(tmp / "s.jsonl").size(), 2u);
+}
+
+std::vector<std::uint8_t> from_hex(const std::string& hex) {
+  std::vector<std::uint8_t> out;
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
+    out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  }
+  return out;
+}
+
+TEST(SovdReplay, BeltLogHasEveryFrameSentWithReplayTimeHeartbeatsAndValidBytes) {
+  TempDir tmp;
+  constexpr int kFrames = 8;  // 0 .. 467 ms at 15 Hz
+  test::write_small_recording(tmp / "rec", kFrames, 96, 64);
+  const auto r = test::run_command(
+      sovd() + " replay " + (tmp / "rec").string() + " --belt-log " + (tmp / "belt.jsonl").string(),
+      tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(tmp / "belt.jsonl");
+  std::vector<std::int64_t> scene_t, heartbeat_t;
+  int configs = 0;
+  std::optional<std::uint16_t> previous_seq;
+  for (const std::string& line : lines) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const std::vector<std::uint8_t> bytes = from_hex(j.at("bytes").get<std::string>());
+    belt::Message m;
+    const auto d = belt::decode(bytes, m);
+    ASSERT_TRUE(d.ok()) << line;
+    ASSERT_EQ(d.value, bytes.size()) << "one whole frame a line: " << line;
+    EXPECT_EQ(m.seq, j.at("seq").get<std::uint16_t>());
+    if (previous_seq) {
+      EXPECT_EQ(m.seq, static_cast<std::uint16_t>(*previous_seq + 1));
+    }
+    previous_seq = m.seq;
+    const std::string type = j.at("type").get<std::string>();
+    const std::int64_t t = j.at("t").get<std::int64_t>();
+    if (type == "scene") {
+      ASSERT_EQ(m.type, belt::MsgType::kScene);
+      EXPECT_EQ(m.scene.object_count, j.at("objects").get<int>());
+      EXPECT_EQ(m.scene.capture_time_us, static_cast<std::uint64_t>(t / 1000));
+      EXPECT_EQ(m.scene.age_ms, 0) << "replay time: each scene goes out at its capture time";
+      EXPECT_TRUE(j.at("alerts").is_array());
+      scene_t.push_back(t);
+    } else if (type == "heartbeat") {
+      ASSERT_EQ(m.type, belt::MsgType::kHeartbeat);
+      heartbeat_t.push_back(t);
+    } else {
+      ASSERT_EQ(type, "config");
+      ASSERT_EQ(m.type, belt::MsgType::kConfig);
+      ++configs;
+    }
+  }
+  ASSERT_EQ(scene_t.size(), static_cast<std::size_t>(kFrames)) << "15 Hz scenes pass the 15 Hz limit";
+  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(scene_t[i], 1'000'000'000LL + i * 66'666'667LL);
+  // Heartbeats every 200 ms of replay time, from the first frame; the unanswered Config is retried
+  // once within the recording (at 250 ms).
+  EXPECT_EQ(heartbeat_t, (std::vector<std::int64_t>{1'000'000'000LL, 1'200'000'000LL, 1'400'000'000LL}));
+  EXPECT_EQ(configs, 2);
+  for (const auto& e : fs::directory_iterator(tmp.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos)
+        << "left behind: " << e.path();
+  }
 }
 
 TEST(SovdReplay, UsageErrorsExitTwoAndHelpExitsZero) {

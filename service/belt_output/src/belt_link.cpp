@@ -50,6 +50,7 @@ void BeltLink::submit(const belt::SceneFrame& scene, Clock::time_point capture) 
 }
 
 void BeltLink::service(Clock::time_point now) {
+  last_service_ = now;
   transport_->service(now);
   const bool up = transport_->state() == belt_link::LinkState::kUp;
   if (up && !up_) on_link_up(now);
@@ -61,8 +62,17 @@ void BeltLink::service(Clock::time_point now) {
   // Alerts first: a scene with a new alert bit overtakes the heartbeat and the Config.
   if (pending_ && scene_due(now, true)) send_scene(now);
   if (now >= next_heartbeat_) send_heartbeat(now, host_state_);
-  if (config_outstanding_ && now >= next_config_) send_config(now);
+  if (config_outstanding_ && compatible_ && now >= next_config_) send_config(now);
   if (pending_ && scene_due(now, false)) send_scene(now);
+}
+
+void BeltLink::advance_to(Clock::time_point t) {
+  while (last_service_) {
+    const Clock::time_point d = next_deadline(*last_service_);
+    if (d >= t || d <= *last_service_) break;
+    service(d);
+  }
+  service(t);
 }
 
 void BeltLink::stop(Clock::time_point now) {
@@ -174,7 +184,6 @@ void BeltLink::send_heartbeat(Clock::time_point now, belt::HostState state) {
 }
 
 void BeltLink::send_config(Clock::time_point now) {
-  if (!compatible_) return;  // section 4.1: no Config to a belt we cannot talk to
   if (config_attempts_ > config_.config_retries) {
     config_outstanding_ = false;
     config_failed_ = true;
@@ -218,7 +227,7 @@ bool BeltLink::send(const Body& body, belt::MsgType type, Clock::time_point now,
 Clock::time_point BeltLink::next_deadline(Clock::time_point now) const {
   if (!up_) return now + config_.heartbeat_period;
   Clock::time_point t = next_heartbeat_;
-  if (config_outstanding_) t = std::min(t, next_config_);
+  if (config_outstanding_ && compatible_) t = std::min(t, next_config_);
   if (pending_) t = std::min(t, (pending_->scene.alerts & ~last_alerts_) ? now : next_scene_);
   return std::max(t, now);
 }

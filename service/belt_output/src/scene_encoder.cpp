@@ -99,7 +99,8 @@ belt::SceneFrame SceneEncoder::encode(const scene::SceneFrame& frame) {
       if (near && negative) out.alerts |= belt::kAlertDropAhead;
       if (near && o.head_height) out.alerts |= belt::kAlertHeadHeight;
       auto ttc = time_to_contact_s(o.distance_m, closing);
-      if (ttc && *ttc < config_.approach_ttc_s) out.alerts |= belt::kAlertApproaching;
+      // Moving objects only: a static one ahead is conveyed by its distance and urgency already.
+      if (o.dynamic && ttc && *ttc < config_.approach_ttc_s) out.alerts |= belt::kAlertApproaching;
     }
     belt::SceneObject b;
     b.id = wire_id(o.id);

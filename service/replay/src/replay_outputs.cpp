@@ -32,6 +32,7 @@ Status FrameImageDir::add(TimestampNs t, const cv::Mat& image) {
 ReplayOutputs::ReplayOutputs(const ReplayOutputPaths& paths) {
   if (paths.scene_log) scene_log_ = std::make_unique<AtomicTextFile>(*paths.scene_log);
   if (paths.trajectory) trajectory_ = std::make_unique<AtomicTextFile>(*paths.trajectory);
+  if (paths.belt_log) belt_log_ = std::make_unique<BeltLogOutput>(*paths.belt_log);
   if (paths.disparity_dir) disparity_ = std::make_unique<FrameImageDir>(*paths.disparity_dir);
   if (paths.fused_depth_dir) fused_depth_ = std::make_unique<FrameImageDir>(*paths.fused_depth_dir);
   if (paths.labels_dir) labels_ = std::make_unique<FrameImageDir>(*paths.labels_dir);
@@ -41,6 +42,9 @@ Status ReplayOutputs::open() {
   for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
     if (!f) continue;
     if (auto s = f->open(); !s) return s;
+  }
+  if (belt_log_) {
+    if (auto s = belt_log_->open(); !s) return s;
   }
   for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (!d) continue;
@@ -60,6 +64,9 @@ Status write_line(AtomicTextFile& file, const std::string& line) {
 }  // namespace
 
 Status ReplayOutputs::add_scene(const scene::SceneFrame& frame) {
+  if (belt_log_) {
+    if (auto s = belt_log_->add_scene(frame); !s) return s;
+  }
   if (!scene_log_) return {};
   return write_line(*scene_log_, scene::to_json_line(frame));
 }
@@ -88,6 +95,9 @@ Status ReplayOutputs::commit() {
   for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
     if (!f) continue;
     if (auto s = f->commit(); !s) return s;
+  }
+  if (belt_log_) {
+    if (auto s = belt_log_->commit(); !s) return s;
   }
   for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (d) d->keep();

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "belt_log_output.h"
 #include "sov/common/atomic_file.h"
 #include "sov/common/result.h"
 #include "sov/scene/scene_frame.h"
@@ -40,6 +41,7 @@ struct ReplayOutputPaths {
   std::optional<std::filesystem::path> fused_depth_dir;
   std::optional<std::filesystem::path> trajectory;
   std::optional<std::filesystem::path> labels_dir;
+  std::optional<std::filesystem::path> belt_log;
 };
 
 class ReplayOutputs {
@@ -47,6 +49,7 @@ class ReplayOutputs {
   explicit ReplayOutputs(const ReplayOutputPaths& paths);
 
   Status open();
+  /// The scene log's line and the belt frames the scene causes.
   Status add_scene(const scene::SceneFrame& frame);
   /// Disparity in pixels (CV_32F); empty: the stage did not run this frame, nothing is written.
   Status add_disparity(TimestampNs t, const cv::Mat& disparity_f32);
@@ -60,6 +63,7 @@ class ReplayOutputs {
  private:
   std::unique_ptr<AtomicTextFile> scene_log_;
   std::unique_ptr<AtomicTextFile> trajectory_;
+  std::unique_ptr<BeltLogOutput> belt_log_;
   std::unique_ptr<FrameImageDir> disparity_;
   std::unique_ptr<FrameImageDir> fused_depth_;
   std::unique_ptr<FrameImageDir> labels_;

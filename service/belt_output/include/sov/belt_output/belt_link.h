@@ -91,6 +91,11 @@ class BeltLink {
   /// \brief Services the transport, reads what the belt sent, sends what is due at `now`.
   void service(Clock::time_point now);
 
+  /// \brief Services at every deadline (next_deadline) before `t`, then at `t`: a replay or a
+  /// simulation that jumps from one capture time to the next sends what a live link would have sent
+  /// in between (heartbeats, retries).
+  void advance_to(Clock::time_point t);
+
   /// \brief Tells the belt to go quiet (Heartbeat Stopping), if the link is up.
   void stop(Clock::time_point now);
 
@@ -139,6 +144,7 @@ class BeltLink {
   std::uint16_t seq_;
 
   bool up_ = false;
+  std::optional<Clock::time_point> last_service_;
   std::optional<Pending> pending_;
   Clock::time_point next_scene_;
   std::uint8_t last_alerts_ = 0;

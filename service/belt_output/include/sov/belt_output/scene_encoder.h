@@ -27,7 +27,7 @@ struct EncoderConfig {
   double path_half_width_m = 0.5;
   /// Holes and head-height obstacles in the corridor nearer than this raise DropAhead / HeadHeight.
   double alert_distance_m = 3.0;
-  /// An object in the corridor whose time to contact is below this raises Approaching.
+  /// A dynamic object in the corridor whose time to contact is below this raises Approaching.
   double approach_ttc_s = 3.0;
   /// A free direction shorter than this (or none) raises PathBlocked.
   double min_free_depth_m = 1.0;

@@ -23,6 +23,8 @@ struct ReplayOptions {
   std::optional<std::filesystem::path> trajectory;
   /// One uint16 PNG a frame of the scene labels (sov/scene/labels.h): 65535 ground, object ids.
   std::optional<std::filesystem::path> labels_dir;
+  /// The belt frames the daemon would send, one JSON line each (docs/formats.md, "Belt log").
+  std::optional<std::filesystem::path> belt_log;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };
