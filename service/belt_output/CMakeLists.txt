@@ -9,4 +9,5 @@ sov_add_component(sov_belt_output
     src/recording_transport.cpp
     src/belt_log.cpp
     src/wire_cost.cpp
+    src/link_status.cpp
   PUBLIC_DEPS sov_scene sov_belt_link sov_belt_protocol sov_common)

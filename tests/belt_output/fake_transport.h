@@ -71,4 +71,24 @@ class FakeTransport final : public belt_link::Transport {
   belt_link::TransportCounters counters_;
 };
 
+/// The BeltStatus of docs/belt-protocol.md 7.4: fw 1.2.772, 16 actuators from -180 deg every
+/// 22.5 deg, actuators 0 and 2 faulted, 31.5 degC, 3900 mV, 80 %, link_ok, 1 CRC error, 2 rejected.
+inline belt::BeltStatus spec_belt_status() {
+  belt::BeltStatus st;
+  st.fw_major = 1;
+  st.fw_minor = 2;
+  st.fw_patch = 772;
+  st.actuator_count = 16;
+  st.first_azimuth_cdeg = -18000;
+  st.spacing_cdeg = 2250;
+  st.motor_faults = 0x5;
+  st.temperature_ddegc = 315;
+  st.battery_mv = 3900;
+  st.battery_percent = 80;
+  st.flags = belt::kBeltLinkOk;
+  st.rx_crc_errors = 1;
+  st.rx_rejected = 2;
+  return st;
+}
+
 }  // namespace sov::belt_output::testing

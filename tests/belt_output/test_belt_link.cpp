@@ -156,14 +156,8 @@ TEST(BeltLink, ReadsTheBeltStatusAndReportsHealth) {
   Rig r(no_config());
   r.link->service(kT0);
   EXPECT_EQ(r.link->health(kT0).health, Health::kOk);  // just up: the status is not due yet
-  belt::BeltStatus st;
-  st.fw_major = 1;
-  st.fw_minor = 4;
-  st.actuator_count = 16;
-  st.spacing_cdeg = 2250;
-  st.first_azimuth_cdeg = -18000;
-  st.battery_mv = 3900;
-  st.battery_percent = 80;
+  belt::BeltStatus st = testing::spec_belt_status();
+  st.motor_faults = 0;
   r.fake->queue_from_belt(1, st);
   r.link->service(kT0 + milliseconds(50));
   ASSERT_TRUE(r.link->belt_status());
