@@ -7,5 +7,6 @@ sov_add_test(test_belt_output
     test_belt_log.cpp
     test_wire_cost.cpp
     test_link_status.cpp
+    test_scene_player.cpp
   DEPS sov_belt_output
   LABELS belt)

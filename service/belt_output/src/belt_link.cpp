@@ -67,6 +67,7 @@ void BeltLink::service(Clock::time_point now) {
 }
 
 void BeltLink::advance_to(Clock::time_point t) {
+  if (last_service_) t = std::max(t, *last_service_);  // time does not run backwards
   while (last_service_) {
     const Clock::time_point d = next_deadline(*last_service_);
     if (d >= t || d <= *last_service_) break;

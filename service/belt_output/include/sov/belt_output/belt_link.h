@@ -93,7 +93,7 @@ class BeltLink {
 
   /// \brief Services at every deadline (next_deadline) before `t`, then at `t`: a replay or a
   /// simulation that jumps from one capture time to the next sends what a live link would have sent
-  /// in between (heartbeats, retries).
+  /// in between (heartbeats, retries). A `t` before the last service counts as the last service.
   void advance_to(Clock::time_point t);
 
   /// \brief Tells the belt to go quiet (Heartbeat Stopping), if the link is up.
