@@ -9,3 +9,4 @@ sov_add_component(sov_belt_protocol
     src/stream_parser.cpp
     src/usb.cpp)
 target_compile_options(sov_belt_protocol PRIVATE -fno-exceptions -fno-rtti)
+add_subdirectory(firmware)

@@ -5,6 +5,7 @@
 #include "sov/belt/protocol.hpp"
 #include "sov/belt/stream_parser.hpp"
 #include "sov/belt/usb.hpp"
+#include "sov/belt_fw/firmware.hpp"
 
 namespace {
 sov::belt::StreamParser g_parser;
@@ -15,6 +16,8 @@ sov::belt::Message g_msg;
 std::uint8_t g_tx[sov::belt::kMaxSerialFrameSize];
 volatile std::uint8_t g_rx[64];
 volatile std::uint32_t g_sink;
+volatile std::uint32_t g_now_ms;
+sov::belt::fw::Firmware g_fw(sov::belt::fw::ActuatorLayout{});
 }  // namespace
 
 int main() {
@@ -39,5 +42,14 @@ int main() {
   while (!seg.done()) g_sink = seg.next(can).value;
   UsbPacketizer usb(std::span<const std::uint8_t>(g_tx, r.value), kUsbFullSpeedMps);
   while (usb.next(f)) g_sink = f.size();
+
+  // The firmware core: every input path, rendering and the motor drive, the output queue.
+  g_fw.feed_serial(rx, g_now_ms);
+  g_fw.feed_can(kCanIdHostScene, std::span<const std::uint8_t>(rx).first(8), g_now_ms);
+  g_fw.feed_frame(rx, g_now_ms);
+  const sov::belt::fw::ActuatorFrame& a = g_fw.render(g_now_ms);
+  for (std::uint8_t i = 0; i < a.count; ++i)
+    g_sink = sov::belt::fw::drive_level(a.motor[i], i, a.count, g_now_ms);
+  while (g_fw.pop_output(f)) g_sink = f.size();
   return 0;
 }

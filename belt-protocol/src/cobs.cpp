@@ -79,6 +79,7 @@ std::size_t SerialDeframer::push(std::span<const std::uint8_t> data, std::span<c
     const Result<FrameInfo> f = check_frame({buf_, r.value});
     if (!f.ok() || f.value.size != r.value) {
       ++stats_.frame_errors;
+      if (f.error == Error::kBadCrc) ++stats_.crc_errors;
       return i + 1;
     }
     ++stats_.frames;

@@ -27,6 +27,7 @@ struct SerialStats {
   std::uint32_t frames = 0;        // CRC-valid frames delivered
   std::uint32_t cobs_errors = 0;   // blocks that were not valid COBS
   std::uint32_t frame_errors = 0;  // valid COBS, but bad magic/length/CRC or trailing bytes
+  std::uint32_t crc_errors = 0;    // the part of frame_errors that failed only the CRC
   std::uint32_t overflows = 0;     // blocks longer than kMaxSerialFrameSize
 };
 
