@@ -1,0 +1,44 @@
+#pragma once
+// \brief Where sov-belt-sim talks to the host: a byte stream with COBS framing (pseudo-terminal,
+// serial tty, stdin/stdout) or a SocketCAN socket. Every port is non-blocking; the loop poll()s it.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "sov/belt_fw/firmware.hpp"
+#include "sov/common/result.h"
+
+namespace sov::belt_sim {
+
+class Port {
+ public:
+  virtual ~Port() = default;
+  /// "pty /dev/pts/7", "serial /dev/ttyACM0", "stdio", "can can0".
+  [[nodiscard]] virtual std::string describe() const = 0;
+  /// The descriptor to poll for input; -1 once the input has ended (stdin at EOF).
+  [[nodiscard]] virtual int poll_fd() const = 0;
+  /// \brief Reads what is there without blocking and feeds it to the firmware. An error = the port is
+  /// unusable (the device vanished).
+  virtual Status read_into(belt::fw::Firmware& fw, std::uint32_t now_ms) = 0;
+  /// \brief Sends one protocol frame with the port's framing; a full output buffer drops it (counted).
+  virtual void send(std::span<const std::uint8_t> frame) = 0;
+  [[nodiscard]] std::uint64_t tx_dropped() const { return tx_dropped_; }
+
+ protected:
+  std::uint64_t tx_dropped_ = 0;
+};
+
+/// \brief A new pseudo-terminal in raw mode; describe() names its slave ("pty /dev/pts/N"). The port
+/// keeps a slave descriptor of its own open, so a client may connect, leave and come back.
+Result<std::unique_ptr<Port>> open_pty();
+/// \brief An existing tty (or any character device), put in raw mode when it is a terminal.
+Result<std::unique_ptr<Port>> open_serial(const std::string& path);
+/// \brief stdin for input, stdout for output.
+Result<std::unique_ptr<Port>> open_stdio();
+/// \brief A CAN_RAW socket bound to `iface` (FD frames with `fd`); fails with kUnsupported on a kernel
+/// without AF_CAN.
+Result<std::unique_ptr<Port>> open_can(const std::string& iface, bool fd);
+
+}  // namespace sov::belt_sim
