@@ -46,6 +46,15 @@ TEST(BeltRenderer, ObjectOnTheRightDrivesRightMotorsAndOnTheLeftLeftMotors) {
   EXPECT_EQ(side_sum(rendered(one_object(6000, 1500), {}, ring16), ring16, -1), 0);
 }
 
+TEST(BeltRenderer, TheWorkedExampleOfTheSpec) {
+  // docs/belt-protocol.md 10.5: +60 deg at 1.5 m on the default ring. s = 255 * 3500 / 4500 = 198,
+  // weights 171 / 85 of 256, period 120 + 880 * 1000 / 4500 = 315 ms.
+  const ActuatorFrame f = rendered(one_object(6000, 1500));
+  EXPECT_EQ(f.motor[1], (ActuatorState{132, Pattern::kPulse, 315}));
+  EXPECT_EQ(f.motor[2], (ActuatorState{65, Pattern::kPulse, 315}));
+  EXPECT_EQ(f.active(), 2);
+}
+
 TEST(BeltRenderer, NearerIsStrongerAndFaster) {
   std::uint8_t last_level = 0;
   std::uint16_t last_period = 0xFFFF;
