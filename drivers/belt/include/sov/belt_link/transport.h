@@ -44,6 +44,10 @@ struct TransportConfig {
   std::uint32_t max_consecutive_errors = 3;
 };
 
+/// Received frames a transport holds until receive() takes them; beyond it the oldest are dropped
+/// (the belt controls how much it sends, so the host bounds what it keeps).
+inline constexpr std::size_t kMaxQueuedFrames = 64;
+
 /// Counters since the transport was created; never reset by a reconnect.
 struct TransportCounters {
   std::uint64_t frames_sent = 0;
@@ -54,6 +58,7 @@ struct TransportCounters {
   std::uint64_t bytes_received = 0;
   std::uint64_t rx_discarded_bytes = 0;  // garbage skipped while resynchronising
   std::uint64_t rx_bad_frames = 0;       // CRC, length, COBS, CAN sequence or DLC errors
+  std::uint64_t rx_queue_drops = 0;      // valid frames dropped, oldest first, beyond kMaxQueuedFrames
   std::uint64_t opens = 0;               // successful (re)opens
   std::uint64_t open_failures = 0;
   std::uint64_t link_losses = 0;  // kUp -> kBackoff transitions

@@ -1,0 +1,39 @@
+#include "sov/belt_link/status.h"
+
+namespace sov::belt_link {
+
+std::string format_counters(const TransportCounters& c) {
+  struct Field {
+    const char* name;
+    std::uint64_t TransportCounters::*value;
+  };
+  static constexpr Field kFields[] = {
+      {"frames_sent", &TransportCounters::frames_sent},
+      {"bytes_sent", &TransportCounters::bytes_sent},
+      {"send_timeouts", &TransportCounters::send_timeouts},
+      {"send_errors", &TransportCounters::send_errors},
+      {"frames_received", &TransportCounters::frames_received},
+      {"bytes_received", &TransportCounters::bytes_received},
+      {"rx_discarded_bytes", &TransportCounters::rx_discarded_bytes},
+      {"rx_bad_frames", &TransportCounters::rx_bad_frames},
+      {"rx_queue_drops", &TransportCounters::rx_queue_drops},
+      {"opens", &TransportCounters::opens},
+      {"open_failures", &TransportCounters::open_failures},
+      {"link_losses", &TransportCounters::link_losses},
+  };
+  std::string out;
+  for (const Field& f : kFields) {
+    if (!out.empty()) out += ' ';
+    out += f.name;
+    out += '=';
+    out += std::to_string(c.*f.value);
+  }
+  return out;
+}
+
+std::string format_status(const Transport& t) {
+  return t.describe() + " state=" + std::string(to_string(t.state())) + "\n" + format_counters(t.counters()) +
+         "\n";
+}
+
+}  // namespace sov::belt_link

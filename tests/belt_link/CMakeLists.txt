@@ -1,0 +1,9 @@
+# Belt link: the shared state machine, the fake, the factory and each backend against a real peer
+# (pseudo-terminal, AF_UNIX CAN frame socket pair, fake USB layer); a HIL test for a real belt.
+sov_add_test(test_belt_link
+  SOURCES
+    test_link_transport.cpp
+    test_fake_transport.cpp
+    test_factory.cpp
+  DEPS sov_belt_link
+  LABELS belt)
