@@ -8,4 +8,6 @@ sov_add_component(sov_belt_link
     src/fake_transport.cpp
     src/status.cpp
     src/factory.cpp
+    src/fd_io.cpp
+    src/serial_transport.cpp
   PUBLIC_DEPS sov_common sov_belt_protocol)

@@ -62,3 +62,19 @@ TEST(MakeTransport, BuildsTheFakeAndRejectsBadSpecs) {
 
 }  // namespace
 }  // namespace sov::belt_link
+
+namespace sov::belt_link {
+namespace {
+
+TEST(MakeTransport, BuildsSerialWithoutOpeningIt) {
+  auto t = make_transport("serial:/dev/sov-no-such-tty@921600");
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  EXPECT_EQ((*t)->describe(), "serial:/dev/sov-no-such-tty@921600");
+  EXPECT_EQ((*t)->state(), LinkState::kClosed);
+  auto odd = make_transport("serial:/dev/ttyACM0@12345");
+  ASSERT_FALSE(odd.ok());
+  EXPECT_EQ(odd.error().code, ErrorCode::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace sov::belt_link

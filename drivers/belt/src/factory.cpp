@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "sov/belt_link/fake_transport.h"
+#include "sov/belt_link/serial_transport.h"
 
 namespace sov::belt_link {
 namespace {
@@ -90,6 +91,12 @@ Result<std::unique_ptr<Transport>> make_transport(std::string_view spec, const T
   switch (parsed->kind) {
     case TransportKind::kFake: return std::unique_ptr<Transport>(std::make_unique<FakeTransport>(config));
     case TransportKind::kSerial:
+      if (!SerialTransport::supports_baud(parsed->baud)) {
+        return make_error(ErrorCode::kInvalidInput,
+                          "belt transport spec '" + std::string(spec) + "': baud rate termios cannot set");
+      }
+      return std::unique_ptr<Transport>(
+          std::make_unique<SerialTransport>(parsed->device, parsed->baud, config));
     case TransportKind::kCan:
     case TransportKind::kUsb: break;
   }
