@@ -8,6 +8,8 @@ sov_add_component(sov_belt_link
     src/fake_transport.cpp
     src/status.cpp
     src/factory.cpp
+    src/can_socket.cpp
+    src/can_transport.cpp
     src/fd_io.cpp
     src/serial_transport.cpp
   PUBLIC_DEPS sov_common sov_belt_protocol)

@@ -66,11 +66,14 @@ TEST(MakeTransport, BuildsTheFakeAndRejectsBadSpecs) {
 namespace sov::belt_link {
 namespace {
 
-TEST(MakeTransport, BuildsSerialWithoutOpeningIt) {
+TEST(MakeTransport, BuildsSerialAndCanWithoutOpeningThem) {
   auto t = make_transport("serial:/dev/sov-no-such-tty@921600");
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->describe(), "serial:/dev/sov-no-such-tty@921600");
   EXPECT_EQ((*t)->state(), LinkState::kClosed);
+  auto can = make_transport("can:can7,fd");
+  ASSERT_TRUE(can.ok()) << can.error().message;
+  EXPECT_EQ((*can)->describe(), "can:can7,fd");
   auto odd = make_transport("serial:/dev/ttyACM0@12345");
   ASSERT_FALSE(odd.ok());
   EXPECT_EQ(odd.error().code, ErrorCode::kInvalidInput);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "link_test_util.hpp"
 #include "pty_peer.hpp"
 #include "sov/belt_link/serial_transport.h"
 
@@ -16,14 +17,9 @@ using namespace std::chrono_literals;
 using belt::test::Bytes;
 using belt::test::heartbeat_frame;
 using test::PtyPeer;
+using test::receive_within;
 using test::serial_wire;
-
-Bytes status_frame(std::uint16_t seq) {
-  belt::BeltStatus st;
-  st.fw_major = 1;
-  st.battery_mv = 3900;
-  return belt::test::encode_vec(seq, st);
-}
+using test::status_frame;
 
 class SerialTransportTest : public ::testing::Test {
  protected:
@@ -42,15 +38,6 @@ class SerialTransportTest : public ::testing::Test {
     std::error_code ec;
     std::filesystem::remove_all(dir_, ec);
   }
-  /// Services until a frame arrives (at most `tries` services of receive_timeout each).
-  static std::optional<Bytes> receive_within(Transport& t, int tries = 10) {
-    for (int i = 0; i < tries; ++i) {
-      t.service(Clock::now());
-      if (auto f = t.receive()) return f;
-    }
-    return std::nullopt;
-  }
-
   std::filesystem::path dir_, link_;
   std::unique_ptr<PtyPeer> peer_;
   TransportConfig cfg_;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 
+#include "sov/belt_link/can_transport.h"
 #include "sov/belt_link/fake_transport.h"
 #include "sov/belt_link/serial_transport.h"
 
@@ -98,6 +99,8 @@ Result<std::unique_ptr<Transport>> make_transport(std::string_view spec, const T
       return std::unique_ptr<Transport>(
           std::make_unique<SerialTransport>(parsed->device, parsed->baud, config));
     case TransportKind::kCan:
+      return std::unique_ptr<Transport>(
+          std::make_unique<CanTransport>(parsed->device, parsed->can_fd, config));
     case TransportKind::kUsb: break;
   }
   return make_error(ErrorCode::kUnsupported,

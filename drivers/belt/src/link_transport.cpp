@@ -46,6 +46,10 @@ Status LinkTransport::send(std::span<const std::uint8_t> frame, Clock::time_poin
   return make_error(ErrorCode::kIo, "belt send: device gone");
 }
 
+std::string LinkTransport::status_details() const {
+  return last_error_.empty() ? std::string() : "last_error=" + last_error_;
+}
+
 std::optional<std::vector<std::uint8_t>> LinkTransport::receive() {
   return rx_.pop();
 }

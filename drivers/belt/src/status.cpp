@@ -32,8 +32,11 @@ std::string format_counters(const TransportCounters& c) {
 }
 
 std::string format_status(const Transport& t) {
-  return t.describe() + " state=" + std::string(to_string(t.state())) + "\n" + format_counters(t.counters()) +
-         "\n";
+  std::string out = t.describe() + " state=" + std::string(to_string(t.state())) + "\n" +
+                    format_counters(t.counters()) + "\n";
+  const std::string details = t.status_details();
+  if (!details.empty()) out += details + "\n";
+  return out;
 }
 
 }  // namespace sov::belt_link

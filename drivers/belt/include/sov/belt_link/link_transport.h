@@ -29,6 +29,8 @@ class LinkTransport : public Transport {
 
   /// \brief Why the last open failed or the link was lost (empty while nothing went wrong).
   [[nodiscard]] const std::string& last_error() const { return last_error_; }
+  /// "last_error=..." when there is one.
+  [[nodiscard]] std::string status_details() const override;
   /// \brief When the next open is tried while in kBackoff.
   [[nodiscard]] Clock::time_point retry_at() const { return retry_at_; }
 

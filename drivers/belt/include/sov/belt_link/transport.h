@@ -85,6 +85,10 @@ class Transport {
 
   [[nodiscard]] virtual LinkState state() const = 0;
   [[nodiscard]] virtual const TransportCounters& counters() const = 0;
+
+  /// Backend-specific lines for the technician console (bus error counters, the last open error);
+  /// empty when there is nothing beyond state() and counters().
+  [[nodiscard]] virtual std::string status_details() const { return {}; }
 };
 
 }  // namespace sov::belt_link
