@@ -3,3 +3,6 @@ find_package(SovOpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d fe
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+# The belt's libusb transport (drivers/belt); Debian libusb-1.0-0-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LibUSB REQUIRED IMPORTED_TARGET libusb-1.0>=1.0.22)

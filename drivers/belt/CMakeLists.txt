@@ -11,5 +11,8 @@ sov_add_component(sov_belt_link
     src/can_socket.cpp
     src/can_transport.cpp
     src/fd_io.cpp
+    src/libusb_device.cpp
     src/serial_transport.cpp
-  PUBLIC_DEPS sov_common sov_belt_protocol)
+    src/usb_transport.cpp
+  PUBLIC_DEPS sov_common sov_belt_protocol
+  PRIVATE_DEPS PkgConfig::LibUSB)

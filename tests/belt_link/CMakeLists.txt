@@ -7,5 +7,6 @@ sov_add_test(test_belt_link
     test_factory.cpp
     test_serial_transport.cpp
     test_can_transport.cpp
+    test_usb_transport.cpp
   DEPS sov_belt_link
   LABELS belt)

@@ -66,7 +66,7 @@ TEST(MakeTransport, BuildsTheFakeAndRejectsBadSpecs) {
 namespace sov::belt_link {
 namespace {
 
-TEST(MakeTransport, BuildsSerialAndCanWithoutOpeningThem) {
+TEST(MakeTransport, BuildsEveryBackendWithoutOpeningIt) {
   auto t = make_transport("serial:/dev/sov-no-such-tty@921600");
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->describe(), "serial:/dev/sov-no-such-tty@921600");
@@ -74,6 +74,12 @@ TEST(MakeTransport, BuildsSerialAndCanWithoutOpeningThem) {
   auto can = make_transport("can:can7,fd");
   ASSERT_TRUE(can.ok()) << can.error().message;
   EXPECT_EQ((*can)->describe(), "can:can7,fd");
+  auto usb = make_transport("usb:1D6B:0104");
+  ASSERT_TRUE(usb.ok()) << usb.error().message;
+  EXPECT_EQ((*usb)->describe(), "usb:1d6b:0104");
+  auto any_usb = make_transport("usb");
+  ASSERT_TRUE(any_usb.ok()) << any_usb.error().message;
+  EXPECT_EQ((*any_usb)->describe(), "usb");
   auto odd = make_transport("serial:/dev/ttyACM0@12345");
   ASSERT_FALSE(odd.ok());
   EXPECT_EQ(odd.error().code, ErrorCode::kInvalidInput);

@@ -5,6 +5,7 @@
 #include "sov/belt_link/can_transport.h"
 #include "sov/belt_link/fake_transport.h"
 #include "sov/belt_link/serial_transport.h"
+#include "sov/belt_link/usb_transport.h"
 
 namespace sov::belt_link {
 namespace {
@@ -28,6 +29,11 @@ bool parse_hex16(std::string_view s, std::uint16_t& out) {
   if (s.size() != 4 || !parse_uint(s, 16, 0xFFFF, v)) return false;
   out = static_cast<std::uint16_t>(v);
   return true;
+}
+
+/// "usb:1d6b:0104" (lower-case hex) or "usb".
+std::string canonical(const TransportSpec& s) {
+  return s.usb_by_id ? "usb:" + usb_id_string(s.usb_vid, s.usb_pid) : std::string("usb");
 }
 
 }  // namespace
@@ -101,10 +107,13 @@ Result<std::unique_ptr<Transport>> make_transport(std::string_view spec, const T
     case TransportKind::kCan:
       return std::unique_ptr<Transport>(
           std::make_unique<CanTransport>(parsed->device, parsed->can_fd, config));
-    case TransportKind::kUsb: break;
+    case TransportKind::kUsb: {
+      const UsbMatch match{parsed->usb_by_id, parsed->usb_vid, parsed->usb_pid};
+      return std::unique_ptr<Transport>(
+          std::make_unique<UsbTransport>(make_libusb_device(match), canonical(*parsed), config));
+    }
   }
-  return make_error(ErrorCode::kUnsupported,
-                    "belt transport '" + std::string(spec) + "': backend not built yet");
+  return make_error(ErrorCode::kInternal, "belt transport '" + std::string(spec) + "': unhandled kind");
 }
 
 }  // namespace sov::belt_link
