@@ -10,3 +10,10 @@ sov_add_test(test_belt_link
     test_usb_transport.cpp
   DEPS sov_belt_link
   LABELS belt)
+
+# A real belt, named by SOV_BELT_DEVICE (a make_transport spec); skips without one.
+sov_add_test(test_belt_hil
+  SOURCES hil_belt_test.cpp
+  DEPS sov_belt_link
+  LABELS belt hil
+  TIMEOUT 30)
