@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -18,7 +17,7 @@
 #include "sov/belt_output/wire_cost.h"
 #include "sov/common/cli.h"
 #include "sov/eval/percentile.h"
-#include "sov/scene/scene_frame.h"
+#include "sov/scene/scene_file.h"
 
 namespace {
 
@@ -33,24 +32,6 @@ struct Totals {
   std::size_t max_scene_bytes = 0, max_scene_can_bits = 0;
   double span_s = 0;
 };
-
-sov::Result<std::vector<sov::scene::SceneFrame>> read_scenes(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return sov::make_error(sov::ErrorCode::kNotFound, path + ": cannot open");
-  std::vector<sov::scene::SceneFrame> frames;
-  std::size_t line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty()) continue;
-    auto f = sov::scene::parse_scene_frame(line);
-    if (!f) {
-      return sov::make_error(sov::ErrorCode::kInvalidInput,
-                             path + ":" + std::to_string(line_no) + ": " + f.error().message);
-    }
-    frames.push_back(std::move(*f));
-  }
-  return frames;
-}
 
 void run(const std::vector<sov::scene::SceneFrame>& frames, double rate_hz, Totals& totals) {
   if (frames.empty()) return;
@@ -145,7 +126,7 @@ int main(int argc, char** argv) {
     for (std::int64_t i = 0; i < repeat->value_or(1); ++i) run(frames, rate_hz, totals);
   }
   for (const std::string& path : p.positionals()) {
-    auto frames = read_scenes(path);
+    auto frames = sov::scene::read_scene_file(path);
     if (!frames) {
       std::fprintf(stderr, "sov-bench-belt: %s\n", frames.error().message.c_str());
       return sov::cli::kUsageExit;

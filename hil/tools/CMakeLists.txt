@@ -25,3 +25,6 @@ sov_add_executable(sov-eval-scene
 sov_add_executable(sov-eval-footprint
   SOURCES sov_eval_footprint_main.cpp
   DEPS sov_pipeline sov_eval sov_scene sov_recording sov_common OpenCV::core)
+sov_add_executable(sov-belt-play
+  SOURCES sov_belt_play_main.cpp
+  DEPS sov_belt_output sov_belt_link sov_scene sov_common)

@@ -1,13 +1,13 @@
 #include <gtest/gtest.h>
 
-#include "fake_transport.h"
+#include "link_rig.h"
+#include "sov/belt/crc16.hpp"
 #include "sov/belt_output/belt_link.h"
 
 namespace sov::belt_output {
 namespace {
 
 using std::chrono::milliseconds;
-using testing::FakeTransport;
 
 const Clock::time_point kT0 = Clock::time_point(std::chrono::seconds(1000));
 
@@ -20,15 +20,7 @@ belt::SceneFrame scene_with(std::uint8_t objects, std::uint8_t alerts = 0) {
   return s;
 }
 
-struct Rig {
-  explicit Rig(BeltLinkConfig c = {}) {
-    auto t = std::make_unique<FakeTransport>();
-    fake = t.get();
-    link = std::make_unique<BeltLink>(std::move(t), c);
-  }
-  FakeTransport* fake;
-  std::unique_ptr<BeltLink> link;
-};
+using Rig = testing::LinkRig;
 
 BeltLinkConfig no_config() {
   BeltLinkConfig c;
@@ -40,17 +32,17 @@ TEST(BeltLink, LinkUpSendsHeartbeatThenConfigThenScene) {
   Rig r;
   r.link->submit(scene_with(2), kT0);
   r.link->service(kT0 + milliseconds(5));
-  ASSERT_EQ(r.fake->sent.size(), 3u);
-  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kHeartbeat);
-  EXPECT_EQ(r.fake->sent[0].message.heartbeat.state, belt::HostState::kRunning);
-  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kConfig);
-  EXPECT_EQ(r.fake->sent[1].message.config, belt::Config{});
-  EXPECT_EQ(r.fake->sent[2].message.type, belt::MsgType::kScene);
-  EXPECT_EQ(r.fake->sent[2].message.scene.age_ms, 5);  // capture -> send
-  EXPECT_EQ(r.fake->sent[2].message.scene.object_count, 2);
+  ASSERT_EQ(r.sent.size(), 3u);
+  EXPECT_EQ(r.sent[0].message.type, belt::MsgType::kHeartbeat);
+  EXPECT_EQ(r.sent[0].message.heartbeat.state, belt::HostState::kRunning);
+  EXPECT_EQ(r.sent[1].message.type, belt::MsgType::kConfig);
+  EXPECT_EQ(r.sent[1].message.config, belt::Config{});
+  EXPECT_EQ(r.sent[2].message.type, belt::MsgType::kScene);
+  EXPECT_EQ(r.sent[2].message.scene.age_ms, 5);  // capture -> send
+  EXPECT_EQ(r.sent[2].message.scene.object_count, 2);
   // One sequence counter for every frame the host sends.
-  EXPECT_EQ(r.fake->sent[1].message.seq, static_cast<std::uint16_t>(r.fake->sent[0].message.seq + 1));
-  EXPECT_EQ(r.fake->sent[2].message.seq, static_cast<std::uint16_t>(r.fake->sent[1].message.seq + 1));
+  EXPECT_EQ(r.sent[1].message.seq, static_cast<std::uint16_t>(r.sent[0].message.seq + 1));
+  EXPECT_EQ(r.sent[2].message.seq, static_cast<std::uint16_t>(r.sent[1].message.seq + 1));
   EXPECT_EQ(r.link->counters().scenes_sent, 1u);
   EXPECT_EQ(r.link->counters().link_ups, 1u);
 }
@@ -63,7 +55,7 @@ TEST(BeltLink, RateLimitsScenesAndTheLatestReplacesTheUnsent) {
     r.link->submit(scene_with(1), now);
     r.link->service(now);
   }
-  const auto scenes = r.fake->of(belt::MsgType::kScene);
+  const auto scenes = r.of(belt::MsgType::kScene);
   EXPECT_EQ(scenes.size(), 15u);
   for (std::size_t i = 1; i < scenes.size(); ++i) {
     EXPECT_GE(scenes[i]->at - scenes[i - 1]->at, milliseconds(60));
@@ -91,26 +83,26 @@ TEST(BeltLink, ANewAlertGoesOutAtOnceAheadOfTheRateLimit) {
   r.link->service(kT0);
   r.link->submit(scene_with(1), kT0 + milliseconds(10));
   r.link->service(kT0 + milliseconds(10));
-  EXPECT_EQ(r.fake->of(belt::MsgType::kScene).size(), 1u);  // held back by the rate limit
+  EXPECT_EQ(r.of(belt::MsgType::kScene).size(), 1u);  // held back by the rate limit
   r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(20));
   r.link->service(kT0 + milliseconds(20));
-  auto scenes = r.fake->of(belt::MsgType::kScene);
+  auto scenes = r.of(belt::MsgType::kScene);
   ASSERT_EQ(scenes.size(), 2u);
   EXPECT_EQ(scenes[1]->message.scene.alerts, belt::kAlertDropAhead);
   EXPECT_EQ(r.link->counters().alert_scenes, 1u);
   // The same alert again is not new: the rate limit applies.
   r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(30));
   r.link->service(kT0 + milliseconds(30));
-  EXPECT_EQ(r.fake->of(belt::MsgType::kScene).size(), 2u);
+  EXPECT_EQ(r.of(belt::MsgType::kScene).size(), 2u);
 }
 
 TEST(BeltLink, AnAlertSceneOvertakesTheHeartbeat) {
   Rig r(no_config());
   r.link->submit(scene_with(1, belt::kAlertHeadHeight), kT0);
   r.link->service(kT0);
-  ASSERT_GE(r.fake->sent.size(), 2u);
-  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kScene);
-  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kHeartbeat);
+  ASSERT_GE(r.sent.size(), 2u);
+  EXPECT_EQ(r.sent[0].message.type, belt::MsgType::kScene);
+  EXPECT_EQ(r.sent[1].message.type, belt::MsgType::kHeartbeat);
 }
 
 TEST(BeltLink, DropsScenesOlderThan200Ms) {
@@ -118,12 +110,12 @@ TEST(BeltLink, DropsScenesOlderThan200Ms) {
   r.link->service(kT0);
   r.link->submit(scene_with(1), kT0 - milliseconds(50));
   r.link->service(kT0 + milliseconds(151));  // 201 ms after capture
-  EXPECT_TRUE(r.fake->of(belt::MsgType::kScene).empty());
+  EXPECT_TRUE(r.of(belt::MsgType::kScene).empty());
   EXPECT_EQ(r.link->counters().scenes_stale, 1u);
   r.link->submit(scene_with(1), kT0 - milliseconds(50));
   r.link->service(kT0 + milliseconds(150));  // exactly 200 ms: still sent
-  ASSERT_EQ(r.fake->of(belt::MsgType::kScene).size(), 1u);
-  EXPECT_EQ(r.fake->of(belt::MsgType::kScene)[0]->message.scene.age_ms, 200);
+  ASSERT_EQ(r.of(belt::MsgType::kScene).size(), 1u);
+  EXPECT_EQ(r.of(belt::MsgType::kScene)[0]->message.scene.age_ms, 200);
 }
 
 TEST(BeltLink, HeartbeatsEvery200MsWithOrWithoutScenes) {
@@ -135,10 +127,10 @@ TEST(BeltLink, HeartbeatsEvery200MsWithOrWithoutScenes) {
     now = r.link->next_deadline(now);
     r.link->service(now);
   }
-  const auto hbs = r.fake->of(belt::MsgType::kHeartbeat);
+  const auto hbs = r.of(belt::MsgType::kHeartbeat);
   EXPECT_EQ(hbs.size(), 11u);  // t = 0, 200, ..., 2000 ms
   for (std::size_t i = 1; i < hbs.size(); ++i) EXPECT_EQ(hbs[i]->at - hbs[i - 1]->at, milliseconds(200));
-  EXPECT_EQ(r.fake->sent.size(), hbs.size());
+  EXPECT_EQ(r.sent.size(), hbs.size());
 }
 
 TEST(BeltLink, AdvanceToSendsWhatFellDueInBetween) {
@@ -146,8 +138,8 @@ TEST(BeltLink, AdvanceToSendsWhatFellDueInBetween) {
   r.link->advance_to(kT0);
   r.link->advance_to(kT0 + milliseconds(450));  // a slow pipeline: nothing submitted for 450 ms
   std::vector<Clock::time_point> hb, cfg;
-  for (const auto* s : r.fake->of(belt::MsgType::kHeartbeat)) hb.push_back(s->at);
-  for (const auto* s : r.fake->of(belt::MsgType::kConfig)) cfg.push_back(s->at);
+  for (const auto* s : r.of(belt::MsgType::kHeartbeat)) hb.push_back(s->at);
+  for (const auto* s : r.of(belt::MsgType::kConfig)) cfg.push_back(s->at);
   EXPECT_EQ(hb, (std::vector<Clock::time_point>{kT0, kT0 + milliseconds(200), kT0 + milliseconds(400)}));
   EXPECT_EQ(cfg, (std::vector<Clock::time_point>{kT0, kT0 + milliseconds(250)}));
 }
@@ -158,7 +150,7 @@ TEST(BeltLink, ReadsTheBeltStatusAndReportsHealth) {
   EXPECT_EQ(r.link->health(kT0).health, Health::kOk);  // just up: the status is not due yet
   belt::BeltStatus st = testing::spec_belt_status();
   st.motor_faults = 0;
-  r.fake->queue_from_belt(1, st);
+  r.from_belt(1, st);
   r.link->service(kT0 + milliseconds(50));
   ASSERT_TRUE(r.link->belt_status());
   EXPECT_EQ(*r.link->belt_status(), st);
@@ -168,10 +160,10 @@ TEST(BeltLink, ReadsTheBeltStatusAndReportsHealth) {
   EXPECT_EQ(silent.health, Health::kDegraded);
   EXPECT_EQ(silent.reason, "no status from the belt");
   st.motor_faults = 0x4;
-  r.fake->queue_from_belt(2, st);
+  r.from_belt(2, st);
   r.link->service(kT0 + milliseconds(3100));
   EXPECT_EQ(r.link->health(kT0 + milliseconds(3100)).reason, "motor fault");
-  r.fake->set_up(false);
+  r.fake->drop_link(kT0 + milliseconds(3150));
   r.link->service(kT0 + milliseconds(3200));
   EXPECT_EQ(r.link->health(kT0 + milliseconds(3200)).health, Health::kFault);
 }
@@ -180,12 +172,15 @@ TEST(BeltLink, GarbageFromTheBeltIsCountedNotFatal) {
   Rig r(no_config());
   r.link->service(kT0);
   belt::Heartbeat echo;  // a host -> belt type coming back
-  r.fake->queue_from_belt(1, echo);
-  std::vector<std::uint8_t> bad_value(belt::kMaxFrameSize);
-  belt::Ack ack;
-  bad_value.resize(belt::encode(2, ack, bad_value).value);
-  bad_value[2] = 2;  // version 2: CRC now wrong as well
-  r.fake->inbox.push_back(bad_value);
+  r.from_belt(1, echo);
+  // A CRC-valid frame of a version we do not speak: the transport delivers it, decode refuses it.
+  std::vector<std::uint8_t> v2(belt::kMaxFrameSize);
+  v2.resize(belt::encode(2, belt::Ack{}, v2).value);
+  v2[2] = 2;
+  const std::uint16_t crc = belt::crc16(std::span<const std::uint8_t>(v2.data(), v2.size() - 2));
+  v2[v2.size() - 2] = static_cast<std::uint8_t>(crc & 0xFF);
+  v2[v2.size() - 1] = static_cast<std::uint8_t>(crc >> 8);
+  r.fake->inject(v2);
   r.link->service(kT0 + milliseconds(10));
   EXPECT_EQ(r.link->counters().rx_unexpected, 1u);
   EXPECT_EQ(r.link->counters().rx_undecodable, 1u);
@@ -195,30 +190,30 @@ TEST(BeltLink, GarbageFromTheBeltIsCountedNotFatal) {
 TEST(BeltLink, ConfigIsRetransmittedUntilAcknowledged) {
   Rig r;
   r.link->service(kT0);
-  ASSERT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 1u);
+  ASSERT_EQ(r.of(belt::MsgType::kConfig).size(), 1u);
   r.link->service(kT0 + milliseconds(249));
-  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 1u);
+  EXPECT_EQ(r.of(belt::MsgType::kConfig).size(), 1u);
   r.link->service(kT0 + milliseconds(250));
-  const auto configs = r.fake->of(belt::MsgType::kConfig);
+  const auto configs = r.of(belt::MsgType::kConfig);
   ASSERT_EQ(configs.size(), 2u);
   belt::Ack ack;
   ack.acked_type = static_cast<std::uint8_t>(belt::MsgType::kConfig);
   ack.acked_seq = configs[1]->message.seq;
-  r.fake->queue_from_belt(9, ack);
+  r.from_belt(9, ack);
   r.link->service(kT0 + milliseconds(260));
   EXPECT_TRUE(r.link->config_acknowledged());
   r.link->service(kT0 + milliseconds(2000));
-  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 2u);
+  EXPECT_EQ(r.of(belt::MsgType::kConfig).size(), 2u);
   EXPECT_EQ(r.link->counters().config_retransmits, 1u);
 }
 
 TEST(BeltLink, AnUnacknowledgedConfigGivesUpAfterThreeRetries) {
   Rig r;
   for (int ms = 0; ms <= 2000; ms += 10) r.link->service(kT0 + milliseconds(ms));
-  EXPECT_EQ(r.fake->of(belt::MsgType::kConfig).size(), 4u);
+  EXPECT_EQ(r.of(belt::MsgType::kConfig).size(), 4u);
   EXPECT_FALSE(r.link->config_acknowledged());
   belt::BeltStatus st;
-  r.fake->queue_from_belt(1, st);
+  r.from_belt(1, st);
   r.link->service(kT0 + milliseconds(2010));
   EXPECT_EQ(r.link->health(kT0 + milliseconds(2010)).reason, "config not accepted");
 }
@@ -229,16 +224,16 @@ TEST(BeltLink, AnIncompatibleBeltGetsHeartbeatsOnly) {
   belt::BeltStatus st;
   st.proto_min = 2;
   st.proto_max = 3;
-  r.fake->queue_from_belt(1, st);
-  r.fake->sent.clear();
+  r.from_belt(1, st);
+  r.sent.clear();
   for (int ms = 10; ms <= 1000; ms += 10) {
     r.link->submit(scene_with(1, belt::kAlertDropAhead), kT0 + milliseconds(ms));
     r.link->service(kT0 + milliseconds(ms));
   }
   EXPECT_FALSE(r.link->belt_compatible());
-  EXPECT_TRUE(r.fake->of(belt::MsgType::kScene).empty());
-  EXPECT_TRUE(r.fake->of(belt::MsgType::kConfig).empty());
-  EXPECT_EQ(r.fake->of(belt::MsgType::kHeartbeat).size(), 5u);
+  EXPECT_TRUE(r.of(belt::MsgType::kScene).empty());
+  EXPECT_TRUE(r.of(belt::MsgType::kConfig).empty());
+  EXPECT_EQ(r.of(belt::MsgType::kHeartbeat).size(), 5u);
   EXPECT_GT(r.link->counters().scenes_blocked, 0u);
   EXPECT_EQ(r.link->health(kT0 + milliseconds(1000)).reason, "belt firmware incompatible");
 }
@@ -246,12 +241,11 @@ TEST(BeltLink, AnIncompatibleBeltGetsHeartbeatsOnly) {
 TEST(BeltLink, SendFailuresAreCountedAndDegradeTheLink) {
   Rig r(no_config());
   r.link->service(kT0);
-  r.fake->fail_sends = true;
+  r.fake->fail_next_sends(1);
   r.link->submit(scene_with(1), kT0 + milliseconds(100));
   r.link->service(kT0 + milliseconds(100));
   EXPECT_EQ(r.link->counters().send_failures, 1u);
   EXPECT_EQ(r.link->health(kT0 + milliseconds(100)).reason, "send failing");
-  r.fake->fail_sends = false;
   r.link->service(kT0 + milliseconds(200));  // the heartbeat goes
   EXPECT_EQ(r.link->health(kT0 + milliseconds(200)).health, Health::kOk);
 }
@@ -259,20 +253,22 @@ TEST(BeltLink, SendFailuresAreCountedAndDegradeTheLink) {
 TEST(BeltLink, LinkDownHoldsOnlyTheLatestSceneAndReconnectStartsOver) {
   Rig r;
   r.link->service(kT0);
-  r.fake->set_up(false);
+  r.fake->set_available(false);
+  r.fake->drop_link(kT0 + milliseconds(50));  // unplugged: reopening fails until set_available
   r.link->submit(scene_with(1), kT0 + milliseconds(100));
   r.link->service(kT0 + milliseconds(100));
   r.link->submit(scene_with(3), kT0 + milliseconds(150));
   r.link->service(kT0 + milliseconds(150));
   EXPECT_EQ(r.link->counters().scenes_replaced, 1u);
+  EXPECT_EQ(r.link->health(kT0 + milliseconds(150)).reason, "link down");
   EXPECT_EQ(r.link->next_deadline(kT0 + milliseconds(150)), kT0 + milliseconds(350));
-  r.fake->sent.clear();
-  r.fake->set_up(true);
-  r.link->service(kT0 + milliseconds(200));
-  ASSERT_EQ(r.fake->sent.size(), 3u);
-  EXPECT_EQ(r.fake->sent[0].message.type, belt::MsgType::kHeartbeat);
-  EXPECT_EQ(r.fake->sent[1].message.type, belt::MsgType::kConfig);
-  EXPECT_EQ(r.fake->sent[2].message.scene.object_count, 3);
+  r.sent.clear();
+  r.fake->set_available(true);
+  r.link->service(kT0 + milliseconds(250));  // the transport's backoff (100 ms) has passed
+  ASSERT_EQ(r.sent.size(), 3u);
+  EXPECT_EQ(r.sent[0].message.type, belt::MsgType::kHeartbeat);
+  EXPECT_EQ(r.sent[1].message.type, belt::MsgType::kConfig);
+  EXPECT_EQ(r.sent[2].message.scene.object_count, 3);
   EXPECT_EQ(r.link->counters().link_ups, 2u);
 }
 
@@ -280,8 +276,8 @@ TEST(BeltLink, StopSendsAStoppingHeartbeat) {
   Rig r(no_config());
   r.link->service(kT0);
   r.link->stop(kT0 + milliseconds(10));
-  ASSERT_EQ(r.fake->sent.size(), 2u);
-  EXPECT_EQ(r.fake->sent[1].message.heartbeat.state, belt::HostState::kStopping);
+  ASSERT_EQ(r.sent.size(), 2u);
+  EXPECT_EQ(r.sent[1].message.heartbeat.state, belt::HostState::kStopping);
 }
 
 TEST(BeltLink, ObserverSeesEveryFrameSent) {
@@ -299,7 +295,7 @@ TEST(BeltLink, ObserverSeesEveryFrameSent) {
   EXPECT_EQ(seen[0].capture, kT0 - milliseconds(20));
   EXPECT_EQ(seen[0].object_count, 2);
   EXPECT_EQ(seen[0].alerts, belt::kAlertPathBlocked);
-  EXPECT_EQ(bytes[0], r.fake->sent[0].bytes);
+  EXPECT_EQ(bytes[0], r.fake->sent()[0]);
   EXPECT_EQ(seen[1].type, belt::MsgType::kHeartbeat);
   EXPECT_FALSE(seen[1].capture);
 }

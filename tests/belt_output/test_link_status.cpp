@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "fake_transport.h"
+#include "link_rig.h"
 #include "sov/belt_output/link_status.h"
 
 namespace sov::belt_output {
@@ -16,13 +16,12 @@ TEST(LinkStatus, CountersInDeclarationOrder) {
 }
 
 TEST(LinkStatus, HealthTransportAndTheBeltsOwnReport) {
-  auto t = std::make_unique<testing::FakeTransport>();
-  testing::FakeTransport* fake = t.get();
-  BeltLink link(std::move(t));
+  testing::LinkRig r;
+  BeltLink& link = *r.link;
   const Clock::time_point t0{std::chrono::seconds(5)};
   link.service(t0);
   EXPECT_EQ(format_link_status(link, t0).find("belt fw="), std::string::npos);
-  fake->queue_from_belt(0x203, testing::spec_belt_status());
+  r.from_belt(0x203, testing::spec_belt_status());
   link.service(t0 + std::chrono::milliseconds(10));
   const std::string s = format_link_status(link, t0 + std::chrono::milliseconds(10));
   EXPECT_EQ(s.rfind("belt link health=degraded (motor fault) transport=fake state=up\n", 0), 0u) << s;

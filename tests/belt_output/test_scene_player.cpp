@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "fake_transport.h"
+#include "link_rig.h"
 #include "sov/belt_output/scene_player.h"
 
 namespace sov::belt_output {
@@ -23,26 +23,20 @@ std::vector<scene::SceneFrame> frames_at_15hz(int n) {
   return frames;
 }
 
-struct Rig {
-  Rig() {
-    auto t = std::make_unique<testing::FakeTransport>();
-    fake = t.get();
-    BeltLinkConfig c;
-    c.belt_config.reset();
-    link = std::make_unique<BeltLink>(std::move(t), c);
-  }
-  testing::FakeTransport* fake;
-  std::unique_ptr<BeltLink> link;
-};
+BeltLinkConfig no_config() {
+  BeltLinkConfig c;
+  c.belt_config.reset();
+  return c;
+}
 
 TEST(ScenePlayer, OffersEachFrameAtItsRecordedOffsetFromTheStart) {
-  Rig r;
+  testing::LinkRig r(no_config());
   ScenePlayer player(frames_at_15hz(15));
   const Clock::time_point start{std::chrono::seconds(100)};
   Clock::time_point now = start;
   while (player.step(*r.link, now)) now = player.next_wakeup(*r.link, now);
   EXPECT_EQ(player.frames_offered(), 15u);
-  const auto scenes = r.fake->of(belt::MsgType::kScene);
+  const auto scenes = r.of(belt::MsgType::kScene);
   ASSERT_EQ(scenes.size(), 15u);
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     EXPECT_EQ(scenes[i]->at,
@@ -50,18 +44,18 @@ TEST(ScenePlayer, OffersEachFrameAtItsRecordedOffsetFromTheStart) {
     EXPECT_EQ(scenes[i]->message.scene.age_ms, 0);
     EXPECT_EQ(scenes[i]->message.scene.objects[0].azimuth_cdeg, 5953);  // atan2(1.7, 1.0) = 59.53 deg
   }
-  EXPECT_EQ(r.fake->of(belt::MsgType::kHeartbeat).size(), 5u);  // 0 .. 800 ms
+  EXPECT_EQ(r.of(belt::MsgType::kHeartbeat).size(), 5u);  // 0 .. 800 ms
 }
 
 TEST(ScenePlayer, LateCallsSendOnlyTheNewestFrameAndLoopingGoesOn) {
-  Rig r;
+  testing::LinkRig r(no_config());
   ScenePlayer player(frames_at_15hz(3), {}, true);
   const Clock::time_point start{std::chrono::seconds(100)};
   ASSERT_TRUE(player.step(*r.link, start));
   // 500 ms late: 0.2 s a pass, so the frames of passes 0..2 came due; only the newest goes.
   ASSERT_TRUE(player.step(*r.link, start + milliseconds(500)));
   EXPECT_EQ(player.frames_offered(), 8u);
-  const auto scenes = r.fake->of(belt::MsgType::kScene);
+  const auto scenes = r.of(belt::MsgType::kScene);
   ASSERT_EQ(scenes.size(), 2u);
   EXPECT_EQ(scenes[1]->at, start + milliseconds(500));  // never a time point in the past
   EXPECT_EQ(scenes[1]->message.scene.age_ms, 33);       // the frame due at 466.7 ms
