@@ -11,4 +11,5 @@ sov_add_component(sov_belt_output
     src/wire_cost.cpp
     src/link_status.cpp
     src/scene_player.cpp
-  PUBLIC_DEPS sov_scene sov_belt_link sov_belt_protocol sov_common)
+    src/link_runner.cpp
+  PUBLIC_DEPS sov_scene sov_belt_link sov_belt_protocol sov_common Threads::Threads)

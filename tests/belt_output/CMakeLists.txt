@@ -8,6 +8,7 @@ sov_add_test(test_belt_output
     test_wire_cost.cpp
     test_link_status.cpp
     test_scene_player.cpp
+    test_link_runner.cpp
   DEPS sov_belt_output
   LABELS belt)
 

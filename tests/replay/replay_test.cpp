@@ -176,6 +176,20 @@ TEST(SovdReplay, BeltLogHasEveryFrameSentWithReplayTimeHeartbeatsAndValidBytes) 
   }
 }
 
+TEST(SovdReplay, BeltSpecDrivesALiveLinkPacedToTheRecording) {
+  TempDir tmp;
+  test::write_small_recording(tmp / "rec", 3, 96, 64);
+  const auto r = test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --belt fake", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("transport=fake state=up"));
+  EXPECT_THAT(r.err, HasSubstr("scenes_submitted=3 "));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("heartbeats_sent=0 ")));
+  const auto bad =
+      test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --belt nonsense:x", tmp.path());
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("nonsense:x"));
+}
+
 TEST(SovdReplay, UsageErrorsExitTwoAndHelpExitsZero) {
   TempDir tmp;
   EXPECT_EQ(test::run_command(sovd() + " replay", tmp.path()).exit_code, 2);

@@ -24,6 +24,8 @@ int replay_command(int argc, const char* const* argv) {
   p.add_option("--audio-wav", "FILE", "rendered audio (not in this build yet)");
   p.add_option("--belt-log", "FILE",
                "belt frames the daemon would send, JSON Lines, one line a frame (docs/formats.md)");
+  p.add_option("--belt", "SPEC",
+               "drive a belt live (serial:/dev/ttyACM0, can:can0, usb, fake): frames paced to the recording");
   p.add_option("--max-frames", "N", "stop after N frames");
   p.add_option("--config", "FILE", "configuration file (not in this build yet)");
   if (auto code = p.parse_or_exit_code(argc, argv, 2)) return *code;
@@ -41,6 +43,7 @@ int replay_command(int argc, const char* const* argv) {
   if (auto v = p.value("--trajectory")) options.trajectory = *v;
   if (auto v = p.value("--labels-dir")) options.labels_dir = *v;
   if (auto v = p.value("--belt-log")) options.belt_log = *v;
+  if (auto v = p.value("--belt")) options.belt_spec = *v;
   auto max_frames = p.int_value("--max-frames", 0, INT64_MAX);
   if (!max_frames) {
     std::cerr << max_frames.error().message << "\n";
@@ -56,6 +59,7 @@ int replay_command(int argc, const char* const* argv) {
   }
   std::fprintf(stderr, "sovd replay: %zu frames in %.2f s (%.2f fps), %zu not ok\n", summary->frames,
                summary->wall_s, summary->fps, summary->frames_not_ok);
+  if (!summary->belt_status.empty()) std::fputs(summary->belt_status.c_str(), stderr);
   for (const auto& s : summary->stages) {
     std::fprintf(stderr, "  %-12s median %7.2f ms  p95 %7.2f ms  overruns %llu  failures %llu\n",
                  s.name.c_str(), s.median_ms, s.p95_ms, static_cast<unsigned long long>(s.overruns),

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include "live_belt.h"
 #include "replay_outputs.h"
 #include "sov/recording/recording.h"
 
@@ -14,6 +15,12 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
 
   ReplayOutputs outputs({options.scene_log, options.disparity_dir, options.fused_depth_dir,
                          options.trajectory, options.labels_dir, options.belt_log});
+  std::unique_ptr<LiveBelt> belt;
+  if (options.belt_spec) {
+    auto b = LiveBelt::open(*options.belt_spec);
+    if (!b) return b.error();
+    belt = std::move(*b);
+  }
   if (auto s = outputs.open(); !s) return s.error();
 
   pipeline::Pipeline pipe(reader->calibration(), options.config);
@@ -33,7 +40,10 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
     // The IMU samples of (previous frame, this frame]: what the daemon's IMU thread delivers.
     frame.imu = imu.next(previous_t, frame.t);
     previous_t = frame.t;
+    if (belt) belt->pace(frame.t);
+    const auto started = std::chrono::steady_clock::now();
     pipeline::PipelineOutput out = pipe.process(frame);
+    if (belt) belt->offer(out.scene, started);
     if (out.scene.health != Health::kOk) ++summary.frames_not_ok;
     if (auto s = outputs.add_scene(out.scene); !s) return s.error();
     if (auto s = outputs.add_disparity(frame.t, out.disparity.disparity); !s) return s.error();
@@ -50,6 +60,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
                               stage->stats().percentile_ms(95), stage->stats().overruns(),
                               stage->stats().failures()});
   }
+  if (belt) summary.belt_status = belt->finish();
   if (auto s = outputs.commit(); !s) return s.error();
   return summary;
 }

@@ -25,6 +25,10 @@ struct ReplayOptions {
   std::optional<std::filesystem::path> labels_dir;
   /// The belt frames the daemon would send, one JSON line each (docs/formats.md, "Belt log").
   std::optional<std::filesystem::path> belt_log;
+  /// Drive a belt (make_transport spec, e.g. serial:/dev/pts/3) live: frames are paced to the
+  /// recording's timestamps and each scene goes out through BeltLink on its own thread, on the wall
+  /// clock (a scene the pipeline delivers more than 200 ms after its frame started is dropped).
+  std::optional<std::string> belt_spec;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };
@@ -44,6 +48,7 @@ struct ReplaySummary {
   double fps = 0;
   std::size_t frames_not_ok = 0;
   std::vector<StageSummary> stages;
+  std::string belt_status;  ///< with belt_spec: the link's status at the end (format_link_status)
 };
 
 /// Called after each frame with the pipeline's output (for viewers and tests); may be empty.
