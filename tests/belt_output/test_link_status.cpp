@@ -30,6 +30,11 @@ TEST(LinkStatus, HealthTransportAndTheBeltsOwnReport) {
                    "rx_rejected=2\n"),
             std::string::npos)
       << s;
+  belt::BeltStatus unknown;  // defaults: temperature, battery and charge unknown
+  r.from_belt(0x204, unknown);
+  link.service(t0 + std::chrono::milliseconds(20));
+  const std::string u = format_link_status(link, t0 + std::chrono::milliseconds(20));
+  EXPECT_NE(u.find(" temperature=unknown battery=unknown flags=0x00 "), std::string::npos) << u;
 }
 
 }  // namespace

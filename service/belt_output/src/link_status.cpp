@@ -47,12 +47,23 @@ std::string format_link_status(const BeltLink& link, Clock::time_point now) {
     char line[320];
     std::snprintf(
         line, sizeof line,
-        "belt fw=%u.%u.%u proto=%u..%u actuators=%u layout=%s first=%.2f spacing=%.2f faults=0x%08x "
-        "temperature=%.1fC battery=%umV %u%% flags=0x%02x rx_crc_errors=%u rx_rejected=%u\n",
+        "belt fw=%u.%u.%u proto=%u..%u actuators=%u layout=%s first=%.2f spacing=%.2f faults=0x%08x",
         s->fw_major, s->fw_minor, s->fw_patch, s->proto_min, s->proto_max, s->actuator_count,
         s->layout == belt::Layout::kDoubleRow ? "double" : "single", s->first_azimuth_cdeg / 100.0,
-        s->spacing_cdeg / 100.0, static_cast<unsigned>(s->motor_faults), s->temperature_ddegc / 10.0,
-        s->battery_mv, s->battery_percent, s->flags, s->rx_crc_errors, s->rx_rejected);
+        s->spacing_cdeg / 100.0, static_cast<unsigned>(s->motor_faults));
+    out += line;
+    if (s->temperature_ddegc == belt::kTemperatureUnknown) {
+      out += " temperature=unknown";
+    } else {
+      std::snprintf(line, sizeof line, " temperature=%.1fC", s->temperature_ddegc / 10.0);
+      out += line;
+    }
+    out += s->battery_mv == 0 ? std::string(" battery=unknown")
+                              : " battery=" + std::to_string(s->battery_mv) + "mV";
+    if (s->battery_percent != belt::kBatteryPercentUnknown)
+      out += " " + std::to_string(s->battery_percent) + "%";
+    std::snprintf(line, sizeof line, " flags=0x%02x rx_crc_errors=%u rx_rejected=%u\n", s->flags,
+                  s->rx_crc_errors, s->rx_rejected);
     out += line;
   }
   return out;
