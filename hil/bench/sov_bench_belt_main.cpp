@@ -1,6 +1,6 @@
 // sov-bench-belt: the belt link's encode-and-send path on scene frames (a recording's
 // gt/objects.jsonl or a replay's scene log: the same layout, FORMATS.md "Scene frame"), replayed at
-// their capture times through SceneEncoder and BeltLink into a transport that records. Prints the
+// their capture times through SceneEncoder and BeltLink into a NullTransport (no belt). Prints the
 // encode-and-send latency per scene (encode + submit + service, wall clock), the bytes per frame, the
 // frames per second of replay time and what that costs on serial, classic CAN at 500 kbit/s and USB
 // (docs/belt-protocol.md section 8). A benchmark, not a test: it asserts nothing.
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "sov/belt_output/belt_link.h"
-#include "sov/belt_output/recording_transport.h"
+#include "sov/belt_output/null_transport.h"
 #include "sov/belt_output/scene_encoder.h"
 #include "sov/belt_output/wire_cost.h"
 #include "sov/common/cli.h"
@@ -38,7 +38,7 @@ void run(const std::vector<sov::scene::SceneFrame>& frames, double rate_hz, Tota
   sov::belt_output::BeltLinkConfig config;
   config.scene_rate_hz = rate_hz;
   sov::belt_output::SceneEncoder encoder;
-  sov::belt_output::BeltLink link(std::make_unique<sov::belt_output::RecordingTransport>(), config);
+  sov::belt_output::BeltLink link(std::make_unique<sov::belt_output::NullTransport>(), config);
   link.set_sent_observer([&](const sov::belt_output::SentFrame& f) {
     const sov::belt_output::WireCost c = sov::belt_output::wire_cost(f.bytes.size());
     ++totals.frames;

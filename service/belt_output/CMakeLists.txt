@@ -6,7 +6,7 @@ sov_add_component(sov_belt_output
     src/urgency.cpp
     src/scene_encoder.cpp
     src/belt_link.cpp
-    src/recording_transport.cpp
+    src/null_transport.cpp
     src/belt_log.cpp
     src/wire_cost.cpp
     src/link_status.cpp

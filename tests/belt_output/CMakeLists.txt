@@ -9,6 +9,7 @@ sov_add_test(test_belt_output
     test_link_status.cpp
     test_scene_player.cpp
     test_link_runner.cpp
+    test_null_transport.cpp
   DEPS sov_belt_output
   LABELS belt)
 

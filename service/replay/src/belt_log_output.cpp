@@ -1,7 +1,7 @@
 #include "belt_log_output.h"
 
 #include "sov/belt_output/belt_log.h"
-#include "sov/belt_output/recording_transport.h"
+#include "sov/belt_output/null_transport.h"
 
 namespace sov::replay {
 namespace {
@@ -16,7 +16,7 @@ BeltLogOutput::BeltLogOutput(std::filesystem::path file, belt_output::EncoderCon
                              belt_output::BeltLinkConfig link)
     : file_(std::move(file)),
       encoder_(encoder),
-      link_(std::make_unique<belt_output::RecordingTransport>(), link) {
+      link_(std::make_unique<belt_output::NullTransport>(), link) {
   link_.set_sent_observer([this](const belt_output::SentFrame& f) {
     file_.stream() << belt_output::belt_log_line(f) << '\n';
     if (!file_.stream()) write_failed_ = true;

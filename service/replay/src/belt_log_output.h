@@ -1,8 +1,8 @@
 #pragma once
 // `sovd replay --belt-log FILE`: every frame's scene through the belt encoder and BeltLink, as the
-// daemon would send it, with a transport that records instead of a belt; one JSON line a frame sent
-// (docs/formats.md, "Belt log"). Replay time is the recording's capture time, so the 200 ms staleness
-// rule, the rate limit and the heartbeats are deterministic. Written under a temporary name and
+// daemon would send it, with a transport that has no belt behind it (NullTransport); one JSON line a
+// frame sent (docs/formats.md, "Belt log"). Replay time is the recording's capture time, so the 200 ms
+// staleness rule, the rate limit and the heartbeats are deterministic. Written under a temporary name and
 // renamed into place at commit(), like the scene log.
 
 #include <filesystem>
