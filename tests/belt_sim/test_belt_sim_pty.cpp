@@ -220,8 +220,12 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   const auto silent = log.wait_for(4s, [](const json& j) { return is_actuators(j, "silent"); });
   ASSERT_TRUE(silent.has_value()) << "the link-lost cue never ended";
   EXPECT_EQ(silent->value("active", -1), 0);
-  EXPECT_GE(silent->value("t_ms", 0) - t_lost, kCueMs);
-  EXPECT_LE(silent->value("t_ms", 0) - t_lost, kCueMs + kReactMs);
+  // The cue runs from the moment of loss (last message + timeout), not from when it was logged.
+  const std::int64_t t_silent = silent->value("t_ms", 0);
+  EXPECT_GE(t_silent - last_rx, kLinkTimeoutMs + kCueMs);
+  EXPECT_LE(t_silent - last_rx, kLinkTimeoutMs + kCueMs + kReactMs);
+  RecordProperty("link_lost_after_ms", std::to_string(t_lost - last_rx));
+  RecordProperty("silent_after_ms", std::to_string(t_silent - last_rx));
 
   // The host comes back (object now at -60 deg): normal patterns return, no restart.
   host.set_object(-6000);
