@@ -119,6 +119,7 @@ struct Follower {
   Host& host;
   std::int64_t last_rx_ms = -1;  // t_ms of the last message the belt accepted
   int scenes_accepted = 0;
+  int acks_sent = 0;
 
   /// Reads lines until `pred` holds for one (returned) or the deadline passes.
   std::optional<json> wait_for(Clock::duration timeout, const std::function<bool(const json&)>& pred) {
@@ -133,6 +134,7 @@ struct Follower {
         last_rx_ms = j.value("t_ms", 0);
         scenes_accepted += j.value("type", "") == "scene" ? 1 : 0;
       }
+      if (j.value("event", "") == "tx" && j.value("type", "") == "ack") ++acks_sent;
       if (pred(j)) return j;
     }
     return std::nullopt;
@@ -243,6 +245,47 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   EXPECT_EQ(exit_line->value("scenes", 0), log.scenes_accepted);
   EXPECT_EQ(child.wait_exit(5s), std::optional<int>(0));
   ::close(fd);
+}
+
+TEST(BeltSimPty, SerialOnAnExistingTerminalAndConfigAcknowledged) {
+  // The test owns the terminal this time: sov-belt-sim --serial opens the slave, the host is the master.
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  ASSERT_EQ(::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK), 0);
+  test::ChildProcess child({std::string(SOV_BIN_DIR) + "/sov-belt-sim", "--serial", slave, "--actuators",
+                            "16", "--first-azimuth-cdeg", "-18000", "--exit-after-ms", "60000"});
+  ASSERT_TRUE(child.started());
+  Host host(master);
+  Follower log{child, host};
+  const auto start = log.wait_for(10s, [](const json& j) { return j.value("event", "") == "start"; });
+  ASSERT_TRUE(start.has_value());
+  EXPECT_EQ(start->value("port", ""), "serial " + slave);
+  EXPECT_EQ(start->value("actuators", 0), 16);
+  EXPECT_EQ(start->value("spacing_cdeg", 0), 2250);
+
+  Config cfg;
+  cfg.pattern_set = PatternSet::kContinuous;
+  cfg.intensity_max = 100;
+  host.write_raw(host.wire(1, cfg));
+  host.set_object(9000);  // +90 deg: actuator 12 of 16 starting behind (-180 + 12 * 22.5)
+  host.set_sending(true);
+  const auto steady =
+      log.wait_for(5s, [](const json& j) { return is_actuators(j, "up") && j.value("active", 0) > 0; });
+  ASSERT_TRUE(steady.has_value());
+  if (log.acks_sent == 0) (void)log.wait_for(2s, [&log](const json&) { return log.acks_sent > 0; });
+  EXPECT_EQ(log.acks_sent, 1) << "the Config was not acknowledged";
+  const std::vector<int> intensity = steady->at("intensity").get<std::vector<int>>();
+  const std::vector<std::string> pattern = steady->at("pattern").get<std::vector<std::string>>();
+  ASSERT_EQ(intensity.size(), 16u);
+  EXPECT_EQ(pattern[12], "steady");
+  EXPECT_EQ(intensity[12], 100);  // 1.5 m gives 198, capped by the Config
+  EXPECT_EQ(steady->value("active", 0), 1);
+  child.signal(SIGTERM);
+  EXPECT_EQ(child.wait_exit(5s), std::optional<int>(0));
+  ::close(master);
 }
 
 }  // namespace
