@@ -28,9 +28,7 @@ Status set_nonblocking(int fd, const std::string& what) {
 Status make_raw(int fd, const std::string& what) {
   termios t{};
   if (::tcgetattr(fd, &t) != 0) return errno_error(what + ": tcgetattr");
-  ::cfmakeraw(&t);
-  t.c_cc[VMIN] = 0;
-  t.c_cc[VTIME] = 0;
+  ::cfmakeraw(&t);  // VMIN 1, VTIME 0: with O_NONBLOCK no data is EAGAIN, and 0 only means a hang-up
   if (::tcsetattr(fd, TCSANOW, &t) != 0) return errno_error(what + ": tcsetattr");
   return {};
 }
@@ -62,7 +60,10 @@ class StreamPort final : public Port {
         continue;
       }
       if (n == 0) {
-        eof_ = !::isatty(in_);  // a pipe or file ended; a tty only has nothing right now
+        // Non-blocking reads of a terminal without data fail with EAGAIN: 0 is a hang-up (the other
+        // side closed, a USB serial device vanished). A pipe or file has just ended.
+        if (::isatty(in_)) return make_error(ErrorCode::kIo, description_ + ": hung up");
+        eof_ = true;
         return {};
       }
       if (errno == EINTR) continue;
