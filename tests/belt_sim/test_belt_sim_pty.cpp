@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "sim_log.hpp"
 #include "sov/belt/cobs.hpp"
 #include "sov/belt/protocol.hpp"
 
@@ -23,6 +24,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
+using test::drives_only_side;
+using test::is_actuators;
+using test::SimLog;
 using namespace std::chrono_literals;
 
 constexpr std::int64_t kLinkTimeoutMs = 500;  // the belt's default (spec 3.3)
@@ -113,52 +117,6 @@ class Host {
   std::optional<BeltStatus> last_status_;
 };
 
-/// Follows the child's log while the host keeps to its schedule.
-struct Follower {
-  test::ChildProcess& child;
-  Host& host;
-  std::int64_t last_rx_ms = -1;  // t_ms of the last message the belt accepted
-  int scenes_accepted = 0;
-  int acks_sent = 0;
-
-  /// Reads lines until `pred` holds for one (returned) or the deadline passes.
-  std::optional<json> wait_for(Clock::duration timeout, const std::function<bool(const json&)>& pred) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      host.tick();
-      const std::optional<std::string> line = child.read_line(std::min(deadline, Clock::now() + 10ms));
-      if (!line) continue;
-      json j = json::parse(*line, nullptr, false);
-      if (j.is_discarded()) continue;
-      if (j.value("event", "") == "rx" && j.value("outcome", "") == "accepted") {
-        last_rx_ms = j.value("t_ms", 0);
-        scenes_accepted += j.value("type", "") == "scene" ? 1 : 0;
-      }
-      if (j.value("event", "") == "tx" && j.value("type", "") == "ack") ++acks_sent;
-      if (pred(j)) return j;
-    }
-    return std::nullopt;
-  }
-};
-
-bool is_actuators(const json& j, const char* link) {
-  return j.value("event", "") == "actuators" && j.value("link", "") == link;
-}
-
-/// Sides driven, on the default 8-actuator ring (actuator i at i * 45 deg): +1 right, -1 left.
-bool drives_only_side(const json& j, int side) {
-  const std::vector<int> intensity = j.at("intensity").get<std::vector<int>>();
-  bool any = false;
-  for (std::size_t i = 0; i < intensity.size(); ++i) {
-    if (intensity[i] == 0) continue;
-    const int az = static_cast<int>(i) * 45;
-    const int s = az == 0 || az == 180 ? 0 : (az < 180 ? 1 : -1);
-    if (s != side) return false;
-    any = true;
-  }
-  return any;
-}
-
 TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   test::ChildProcess child(
       {std::string(SOV_BIN_DIR) + "/sov-belt-sim", "--pty", "--actuators", "8", "--exit-after-ms", "60000"});
@@ -175,7 +133,7 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   ASSERT_EQ(::tcsetattr(fd, TCSANOW, &t), 0);
 
   Host host(fd);
-  Follower log{child, host};
+  SimLog log{child, [&host] { host.tick(); }};
   host.write_raw({0x00});  // discard any partial block (spec 5.1)
   host.set_object(6000);   // +60 deg
   host.set_sending(true);
@@ -259,7 +217,7 @@ TEST(BeltSimPty, SerialOnAnExistingTerminalAndConfigAcknowledged) {
                             "16", "--first-azimuth-cdeg", "-18000", "--exit-after-ms", "60000"});
   ASSERT_TRUE(child.started());
   Host host(master);
-  Follower log{child, host};
+  SimLog log{child, [&host] { host.tick(); }};
   const auto start = log.wait_for(10s, [](const json& j) { return j.value("event", "") == "start"; });
   ASSERT_TRUE(start.has_value());
   EXPECT_EQ(start->value("port", ""), "serial " + slave);
