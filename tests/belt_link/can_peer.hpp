@@ -48,14 +48,14 @@ class CanPeer {
     can_frame f{};
     f.can_id = id;
     f.len = dlc_override != 0xFF ? dlc_override : static_cast<std::uint8_t>(data.size());
-    std::memcpy(f.data, data.data(), std::min<std::size_t>(data.size(), CAN_MAX_DLEN));
+    if (!data.empty()) std::memcpy(f.data, data.data(), std::min<std::size_t>(data.size(), CAN_MAX_DLEN));
     write_raw(&f, sizeof f);
   }
   void write_fd(std::uint32_t id, const Bytes& data, std::uint8_t len_override = 0xFF) const {
     canfd_frame f{};
     f.can_id = id;
     f.len = len_override != 0xFF ? len_override : static_cast<std::uint8_t>(data.size());
-    std::memcpy(f.data, data.data(), std::min<std::size_t>(data.size(), CANFD_MAX_DLEN));
+    if (!data.empty()) std::memcpy(f.data, data.data(), std::min<std::size_t>(data.size(), CANFD_MAX_DLEN));
     write_raw(&f, sizeof f);
   }
   /// The CAN data fields of one protocol frame, as the belt's segmenter makes them.

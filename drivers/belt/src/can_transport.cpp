@@ -5,8 +5,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <thread>
 
 #include "fd_io.h"
 
@@ -171,11 +173,17 @@ IoStatus CanTransport::write_raw(const void* raw, std::size_t n, Clock::time_poi
     if (w == static_cast<ssize_t>(n)) return IoStatus::kOk;
     if (w >= 0) return IoStatus::kError;  // CAN_RAW writes a frame whole or not at all
     if (errno == EINTR) continue;
-    // ENOBUFS: the interface's TX queue is full (CAN_RAW does not block on it); wait and retry.
-    if (errno != EAGAIN && errno != EWOULDBLOCK && errno != ENOBUFS) {
+    if (errno == ENOBUFS) {
+      // The interface's TX queue is full. CAN_RAW neither blocks on it nor clears POLLOUT, so poll()
+      // would spin: retry every millisecond (a classic frame takes ~0.25 ms at 500 kbit/s).
+      if (Clock::now() >= deadline) return IoStatus::kTimeout;
+      std::this_thread::sleep_for(
+          std::min<Clock::duration>(std::chrono::milliseconds(1), deadline - Clock::now()));
+      continue;
+    }
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
       return detail::errno_means_gone(errno) ? IoStatus::kGone : IoStatus::kError;
     }
-    if (Clock::now() >= deadline) return IoStatus::kTimeout;
     switch (detail::wait_fd(sock_.fd, POLLOUT, deadline)) {
       case detail::Ready::kReady: break;
       case detail::Ready::kTimeout: return IoStatus::kTimeout;
