@@ -2,3 +2,8 @@
 sov_add_executable(sov-bench
   SOURCES sov_bench_main.cpp process_memory.cpp
   DEPS sov_replay sov_sim sov_eval sov_common)
+
+# sov-belt-bench: encode-and-send latency per belt frame on each host transport (issue 5).
+sov_add_executable(sov-belt-bench
+  SOURCES belt_bench_main.cpp
+  DEPS sov_belt_link sov_eval sov_common)
