@@ -17,3 +17,10 @@ sov_add_test(test_belt_hil
   DEPS sov_belt_link
   LABELS belt hil
   TIMEOUT 30)
+
+# The serial transport against the belt firmware (sov-belt-sim --pty) as a child process.
+sov_add_test(test_belt_link_sim
+  SOURCES test_serial_belt_sim.cpp
+  DEPS sov_belt_link
+  LABELS belt)
+add_dependencies(test_belt_link_sim sov-belt-sim)

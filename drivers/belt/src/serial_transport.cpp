@@ -79,6 +79,9 @@ Status SerialTransport::open_link() {
 }
 
 void SerialTransport::close_link() {
+  // Give up exclusivity first: when another descriptor keeps the tty alive (a pty whose other side
+  // holds the slave open), the flag would outlive this one and lock out our own reopen.
+  if (fd_ >= 0) (void)::ioctl(fd_, TIOCNXCL);
   if (fd_ >= 0) (void)::close(fd_);
   fd_ = -1;
 }
