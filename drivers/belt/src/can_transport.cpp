@@ -20,6 +20,10 @@ bool valid_fd_len(std::size_t len) {
   return len <= belt::kCanFdMtu && belt::can_dlc_to_len(belt::can_len_to_dlc(len)) == len;
 }
 
+/// A busy bus (or a babbling node on the belt's id) must not keep service() reading forever: 512
+/// frames is about 70 ms of a fully loaded 500 kbit/s bus.
+constexpr std::size_t kMaxFramesPerService = 512;
+
 std::uint32_t sum_errors(const belt::CanStats& s) {
   return s.sequence_errors + s.aborted + s.frame_errors;
 }
@@ -78,7 +82,7 @@ IoStatus CanTransport::poll_link(Clock::time_point deadline) {
     case detail::Ready::kError: return IoStatus::kError;
   }
   alignas(canfd_frame) std::uint8_t raw[sizeof(canfd_frame) + 1];  // +1: an oversized read shows as such
-  for (;;) {
+  for (std::size_t frames = 0; frames < kMaxFramesPerService; ++frames) {
     const ssize_t n = ::read(sock_.fd, raw, sizeof raw);
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -89,6 +93,7 @@ IoStatus CanTransport::poll_link(Clock::time_point deadline) {
     const IoStatus st = handle(raw, static_cast<std::size_t>(n));
     if (st != IoStatus::kOk) return st;
   }
+  return IoStatus::kOk;  // the rest waits for the next service()
 }
 
 IoStatus CanTransport::handle(const std::uint8_t* raw, std::size_t n) {

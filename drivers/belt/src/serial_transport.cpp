@@ -33,6 +33,10 @@ std::optional<speed_t> to_speed(std::uint32_t baud) {
   return std::nullopt;
 }
 
+/// A peer that never stops sending must not keep service() reading forever: 16 KiB is 1.4 s of
+/// 115200 baud, and far more than the belt sends between two services.
+constexpr std::size_t kMaxReadPerService = 16 * 1024;
+
 Error errno_error(const std::string& what, int err) {
   return make_error(err == ENOENT ? ErrorCode::kNotFound : ErrorCode::kIo, what + ": " + std::strerror(err));
 }
@@ -93,10 +97,11 @@ IoStatus SerialTransport::poll_link(Clock::time_point deadline) {
   // Ready or hung up: take what is buffered. A raw tty with VMIN = VTIME = 0 reads 0 bytes when it is
   // empty, so 0 is only end-of-file when poll() reported the hang-up.
   std::uint8_t buf[512];
-  for (;;) {
+  for (std::size_t taken = 0; taken < kMaxReadPerService;) {
     const ssize_t n = ::read(fd_, buf, sizeof buf);
     if (n > 0) {
       consume({buf, static_cast<std::size_t>(n)});
+      taken += static_cast<std::size_t>(n);
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
@@ -105,6 +110,7 @@ IoStatus SerialTransport::poll_link(Clock::time_point deadline) {
     }
     return ready == detail::Ready::kHangup ? IoStatus::kGone : IoStatus::kOk;
   }
+  return IoStatus::kOk;  // the rest waits for the next service()
 }
 
 void SerialTransport::consume(std::span<const std::uint8_t> data) {
