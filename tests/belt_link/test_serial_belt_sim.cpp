@@ -31,11 +31,12 @@ class SerialBeltSimTest : public ::testing::Test {
     cfg_.send_timeout = 50ms;
   }
 
-  /// Sends `frame`, then services until a message of `type` comes back (at most 1 s).
+  /// Sends `frame`, then services until a message of `type` comes back. The belt answers within
+  /// 100 ms (spec 3.4); 5 s leaves room for a loaded CI machine under ASan.
   static std::optional<belt::Message> exchange(Transport& t, const Bytes& frame, belt::MsgType type) {
     const Status st = t.send(frame, Clock::now());
     EXPECT_TRUE(st.ok()) << st.error().message;
-    const auto until = Clock::now() + 1s;
+    const auto until = Clock::now() + 5s;
     while (Clock::now() < until) {
       t.service(Clock::now());
       while (auto f = t.receive()) {
