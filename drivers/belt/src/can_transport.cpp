@@ -5,8 +5,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <thread>
 
 #include "fd_io.h"
 
@@ -17,6 +19,10 @@ namespace {
 bool valid_fd_len(std::size_t len) {
   return len <= belt::kCanFdMtu && belt::can_dlc_to_len(belt::can_len_to_dlc(len)) == len;
 }
+
+/// A busy bus (or a babbling node on the belt's id) must not keep service() reading forever: 512
+/// frames is about 70 ms of a fully loaded 500 kbit/s bus.
+constexpr std::size_t kMaxFramesPerService = 512;
 
 std::uint32_t sum_errors(const belt::CanStats& s) {
   return s.sequence_errors + s.aborted + s.frame_errors;
@@ -76,7 +82,7 @@ IoStatus CanTransport::poll_link(Clock::time_point deadline) {
     case detail::Ready::kError: return IoStatus::kError;
   }
   alignas(canfd_frame) std::uint8_t raw[sizeof(canfd_frame) + 1];  // +1: an oversized read shows as such
-  for (;;) {
+  for (std::size_t frames = 0; frames < kMaxFramesPerService; ++frames) {
     const ssize_t n = ::read(sock_.fd, raw, sizeof raw);
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -87,6 +93,7 @@ IoStatus CanTransport::poll_link(Clock::time_point deadline) {
     const IoStatus st = handle(raw, static_cast<std::size_t>(n));
     if (st != IoStatus::kOk) return st;
   }
+  return IoStatus::kOk;  // the rest waits for the next service()
 }
 
 IoStatus CanTransport::handle(const std::uint8_t* raw, std::size_t n) {
@@ -171,11 +178,17 @@ IoStatus CanTransport::write_raw(const void* raw, std::size_t n, Clock::time_poi
     if (w == static_cast<ssize_t>(n)) return IoStatus::kOk;
     if (w >= 0) return IoStatus::kError;  // CAN_RAW writes a frame whole or not at all
     if (errno == EINTR) continue;
-    // ENOBUFS: the interface's TX queue is full (CAN_RAW does not block on it); wait and retry.
-    if (errno != EAGAIN && errno != EWOULDBLOCK && errno != ENOBUFS) {
+    if (errno == ENOBUFS) {
+      // The interface's TX queue is full. CAN_RAW neither blocks on it nor clears POLLOUT, so poll()
+      // would spin: retry every millisecond (a classic frame takes ~0.25 ms at 500 kbit/s).
+      if (Clock::now() >= deadline) return IoStatus::kTimeout;
+      std::this_thread::sleep_for(
+          std::min<Clock::duration>(std::chrono::milliseconds(1), deadline - Clock::now()));
+      continue;
+    }
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
       return detail::errno_means_gone(errno) ? IoStatus::kGone : IoStatus::kError;
     }
-    if (Clock::now() >= deadline) return IoStatus::kTimeout;
     switch (detail::wait_fd(sock_.fd, POLLOUT, deadline)) {
       case detail::Ready::kReady: break;
       case detail::Ready::kTimeout: return IoStatus::kTimeout;

@@ -33,6 +33,10 @@ std::optional<speed_t> to_speed(std::uint32_t baud) {
   return std::nullopt;
 }
 
+/// A peer that never stops sending must not keep service() reading forever: 16 KiB is 1.4 s of
+/// 115200 baud, and far more than the belt sends between two services.
+constexpr std::size_t kMaxReadPerService = 16 * 1024;
+
 Error errno_error(const std::string& what, int err) {
   return make_error(err == ENOENT ? ErrorCode::kNotFound : ErrorCode::kIo, what + ": " + std::strerror(err));
 }
@@ -79,6 +83,9 @@ Status SerialTransport::open_link() {
 }
 
 void SerialTransport::close_link() {
+  // Give up exclusivity first: when another descriptor keeps the tty alive (a pty whose other side
+  // holds the slave open), the flag would outlive this one and lock out our own reopen.
+  if (fd_ >= 0) (void)::ioctl(fd_, TIOCNXCL);
   if (fd_ >= 0) (void)::close(fd_);
   fd_ = -1;
 }
@@ -90,10 +97,11 @@ IoStatus SerialTransport::poll_link(Clock::time_point deadline) {
   // Ready or hung up: take what is buffered. A raw tty with VMIN = VTIME = 0 reads 0 bytes when it is
   // empty, so 0 is only end-of-file when poll() reported the hang-up.
   std::uint8_t buf[512];
-  for (;;) {
+  for (std::size_t taken = 0; taken < kMaxReadPerService;) {
     const ssize_t n = ::read(fd_, buf, sizeof buf);
     if (n > 0) {
       consume({buf, static_cast<std::size_t>(n)});
+      taken += static_cast<std::size_t>(n);
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
@@ -102,6 +110,7 @@ IoStatus SerialTransport::poll_link(Clock::time_point deadline) {
     }
     return ready == detail::Ready::kHangup ? IoStatus::kGone : IoStatus::kOk;
   }
+  return IoStatus::kOk;  // the rest waits for the next service()
 }
 
 void SerialTransport::consume(std::span<const std::uint8_t> data) {
