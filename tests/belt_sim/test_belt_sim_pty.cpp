@@ -31,7 +31,11 @@ using namespace std::chrono_literals;
 
 constexpr std::int64_t kLinkTimeoutMs = 500;  // the belt's default (spec 3.3)
 constexpr std::int64_t kCueMs = 1500;         // the link-lost cue's duration (spec 10.4)
-constexpr std::int64_t kReactMs = 20;         // "stops scene rendering within 20 ms" (spec 6)
+// "Stops scene rendering within 20 ms" (spec 6) holds on the belt's MCU and is asserted exactly, with an
+// injected clock, in tests/belt_firmware. Here the simulator is a host process on a shared CI machine
+// (2 cores, the ASan suite running in parallel), so its 5 ms loop may be descheduled: the allowance adds
+// that scheduling delay to the spec's reaction time.
+constexpr std::int64_t kReactMs = 20 + 80;
 
 /// The host side: writes Heartbeats and SceneFrames on a schedule, reads the belt's frames back.
 class Host {
