@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
+#include "sim_log.hpp"
 #include "sov/scene/scene_frame.h"
 #include "test_support.h"
 
@@ -25,11 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-using json = nlohmann::json;
+using test::json;
 using namespace std::chrono_literals;
 
 constexpr std::int64_t kLinkTimeoutMs = 500;  // the belt's default supervision (spec 3.3)
-constexpr std::int64_t kReactMs = 20;         // "stops scene rendering within 20 ms" (spec 6)
+// "Stops scene rendering within 20 ms" (spec 6), plus 80 ms of host scheduling delay on a loaded
+// machine, as tests/belt_sim allows (the exact 500 ms is asserted with an injected clock in
+// tests/belt_firmware).
+constexpr std::int64_t kReactMs = 20 + 80;
 
 /// One second of a scene log at 15 Hz with one obstacle 1.5 m away at `azimuth_deg` (+ right).
 void write_scene_log(const fs::path& file, double azimuth_deg) {
@@ -54,27 +57,8 @@ void write_scene_log(const fs::path& file, double azimuth_deg) {
   }
 }
 
-/// Reads the belt's JSON log until `pred` holds for a line (returned) or the timeout passes; keeps
-/// the time of the last message the belt accepted.
-struct BeltLog {
-  test::ChildProcess& belt;
-  std::int64_t last_rx_ms = -1;
-
-  std::optional<json> wait_for(Clock::duration timeout, const std::function<bool(const json&)>& pred) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (auto line = belt.read_line(deadline)) {
-      json j = json::parse(*line, nullptr, false);
-      if (j.is_discarded()) continue;
-      if (j.value("event", "") == "rx" && j.value("outcome", "") == "accepted")
-        last_rx_ms = j.value("t_ms", 0);
-      if (pred(j)) return j;
-    }
-    return std::nullopt;
-  }
-};
-
 bool rendering(const json& j) {
-  return j.value("event", "") == "actuators" && j.value("link", "") == "up" && j.value("active", 0) > 0;
+  return test::is_actuators(j, "up") && j.value("active", 0) > 0;
 }
 
 /// Whether the object cues drive only one side of the default 8-actuator ring (actuator i at
@@ -108,7 +92,7 @@ TEST(BeltEndToEnd, RightThenLeftOverAPtyWithLinkLostWhenTheHostDiesAndRecoveryWi
   ASSERT_TRUE(first.has_value()) << "no first line from sov-belt-sim";
   ASSERT_EQ(first->rfind("pty /dev/", 0), 0u) << *first;
   const std::string pty = first->substr(4);
-  BeltLog log{belt};
+  test::SimLog log{belt, {}};
 
   {
     test::ChildProcess host(host_argv(tmp / "right.jsonl", pty));
@@ -129,8 +113,7 @@ TEST(BeltEndToEnd, RightThenLeftOverAPtyWithLinkLostWhenTheHostDiesAndRecoveryWi
     host.signal(SIGKILL);  // the host dies: no Stopping heartbeat
     ASSERT_TRUE(host.wait_exit(5s).has_value());
   }
-  const auto lost = log.wait_for(
-      3s, [](const json& j) { return j.value("event", "") == "actuators" && j.value("link", "") == "lost"; });
+  const auto lost = log.wait_for(3s, [](const json& j) { return test::is_actuators(j, "lost"); });
   ASSERT_TRUE(lost.has_value()) << "no link-lost pattern after the host died";
   ASSERT_GE(log.last_rx_ms, 0);
   const std::int64_t silence_ms = lost->value("t_ms", 0) - log.last_rx_ms;
@@ -147,9 +130,7 @@ TEST(BeltEndToEnd, RightThenLeftOverAPtyWithLinkLostWhenTheHostDiesAndRecoveryWi
   EXPECT_TRUE(drives_only_side(*left, -1)) << left->dump();
   host.signal(SIGTERM);  // in order: a Stopping heartbeat silences the belt at once
   EXPECT_EQ(host.wait_exit(5s), std::optional<int>(0));
-  const auto stopped = log.wait_for(3s, [](const json& j) {
-    return j.value("event", "") == "actuators" && j.value("link", "") == "stopped";
-  });
+  const auto stopped = log.wait_for(3s, [](const json& j) { return test::is_actuators(j, "stopped"); });
   EXPECT_TRUE(stopped.has_value()) << "no orderly stop after SIGTERM";
 
   belt.signal(SIGTERM);

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "sim_log.hpp"
 #include "sov/belt/cobs.hpp"
 #include "sov/belt/protocol.hpp"
 
@@ -23,11 +24,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
+using test::drives_only_side;
+using test::is_actuators;
+using test::SimLog;
 using namespace std::chrono_literals;
 
 constexpr std::int64_t kLinkTimeoutMs = 500;  // the belt's default (spec 3.3)
 constexpr std::int64_t kCueMs = 1500;         // the link-lost cue's duration (spec 10.4)
-constexpr std::int64_t kReactMs = 20;         // "stops scene rendering within 20 ms" (spec 6)
+// "Stops scene rendering within 20 ms" (spec 6) holds on the belt's MCU and is asserted exactly, with an
+// injected clock, in tests/belt_firmware. Here the simulator is a host process on a shared CI machine
+// (2 cores, the ASan suite running in parallel), so its 5 ms loop may be descheduled: the allowance adds
+// that scheduling delay to the spec's reaction time.
+constexpr std::int64_t kReactMs = 20 + 80;
 
 /// The host side: writes Heartbeats and SceneFrames on a schedule, reads the belt's frames back.
 class Host {
@@ -113,50 +121,6 @@ class Host {
   std::optional<BeltStatus> last_status_;
 };
 
-/// Follows the child's log while the host keeps to its schedule.
-struct Follower {
-  test::ChildProcess& child;
-  Host& host;
-  std::int64_t last_rx_ms = -1;  // t_ms of the last message the belt accepted
-  int scenes_accepted = 0;
-
-  /// Reads lines until `pred` holds for one (returned) or the deadline passes.
-  std::optional<json> wait_for(Clock::duration timeout, const std::function<bool(const json&)>& pred) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      host.tick();
-      const std::optional<std::string> line = child.read_line(std::min(deadline, Clock::now() + 10ms));
-      if (!line) continue;
-      json j = json::parse(*line, nullptr, false);
-      if (j.is_discarded()) continue;
-      if (j.value("event", "") == "rx" && j.value("outcome", "") == "accepted") {
-        last_rx_ms = j.value("t_ms", 0);
-        scenes_accepted += j.value("type", "") == "scene" ? 1 : 0;
-      }
-      if (pred(j)) return j;
-    }
-    return std::nullopt;
-  }
-};
-
-bool is_actuators(const json& j, const char* link) {
-  return j.value("event", "") == "actuators" && j.value("link", "") == link;
-}
-
-/// Sides driven, on the default 8-actuator ring (actuator i at i * 45 deg): +1 right, -1 left.
-bool drives_only_side(const json& j, int side) {
-  const std::vector<int> intensity = j.at("intensity").get<std::vector<int>>();
-  bool any = false;
-  for (std::size_t i = 0; i < intensity.size(); ++i) {
-    if (intensity[i] == 0) continue;
-    const int az = static_cast<int>(i) * 45;
-    const int s = az == 0 || az == 180 ? 0 : (az < 180 ? 1 : -1);
-    if (s != side) return false;
-    any = true;
-  }
-  return any;
-}
-
 TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   test::ChildProcess child(
       {std::string(SOV_BIN_DIR) + "/sov-belt-sim", "--pty", "--actuators", "8", "--exit-after-ms", "60000"});
@@ -173,7 +137,7 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   ASSERT_EQ(::tcsetattr(fd, TCSANOW, &t), 0);
 
   Host host(fd);
-  Follower log{child, host};
+  SimLog log{child, [&host] { host.tick(); }};
   host.write_raw({0x00});  // discard any partial block (spec 5.1)
   host.set_object(6000);   // +60 deg
   host.set_sending(true);
@@ -220,8 +184,12 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   const auto silent = log.wait_for(4s, [](const json& j) { return is_actuators(j, "silent"); });
   ASSERT_TRUE(silent.has_value()) << "the link-lost cue never ended";
   EXPECT_EQ(silent->value("active", -1), 0);
-  EXPECT_GE(silent->value("t_ms", 0) - t_lost, kCueMs);
-  EXPECT_LE(silent->value("t_ms", 0) - t_lost, kCueMs + kReactMs);
+  // The cue runs from the moment of loss (last message + timeout), not from when it was logged.
+  const std::int64_t t_silent = silent->value("t_ms", 0);
+  EXPECT_GE(t_silent - last_rx, kLinkTimeoutMs + kCueMs);
+  EXPECT_LE(t_silent - last_rx, kLinkTimeoutMs + kCueMs + kReactMs);
+  RecordProperty("link_lost_after_ms", std::to_string(t_lost - last_rx));
+  RecordProperty("silent_after_ms", std::to_string(t_silent - last_rx));
 
   // The host comes back (object now at -60 deg): normal patterns return, no restart.
   host.set_object(-6000);
@@ -239,6 +207,47 @@ TEST(BeltSimPty, RightThenLinkLostThenSilenceThenRecoveryWithGarbageCounted) {
   EXPECT_EQ(exit_line->value("scenes", 0), log.scenes_accepted);
   EXPECT_EQ(child.wait_exit(5s), std::optional<int>(0));
   ::close(fd);
+}
+
+TEST(BeltSimPty, SerialOnAnExistingTerminalAndConfigAcknowledged) {
+  // The test owns the terminal this time: sov-belt-sim --serial opens the slave, the host is the master.
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  ASSERT_EQ(::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK), 0);
+  test::ChildProcess child({std::string(SOV_BIN_DIR) + "/sov-belt-sim", "--serial", slave, "--actuators",
+                            "16", "--first-azimuth-cdeg", "-18000", "--exit-after-ms", "60000"});
+  ASSERT_TRUE(child.started());
+  Host host(master);
+  SimLog log{child, [&host] { host.tick(); }};
+  const auto start = log.wait_for(10s, [](const json& j) { return j.value("event", "") == "start"; });
+  ASSERT_TRUE(start.has_value());
+  EXPECT_EQ(start->value("port", ""), "serial " + slave);
+  EXPECT_EQ(start->value("actuators", 0), 16);
+  EXPECT_EQ(start->value("spacing_cdeg", 0), 2250);
+
+  Config cfg;
+  cfg.pattern_set = PatternSet::kContinuous;
+  cfg.intensity_max = 100;
+  host.write_raw(host.wire(1, cfg));
+  host.set_object(9000);  // +90 deg: actuator 12 of 16 starting behind (-180 + 12 * 22.5)
+  host.set_sending(true);
+  const auto steady =
+      log.wait_for(5s, [](const json& j) { return is_actuators(j, "up") && j.value("active", 0) > 0; });
+  ASSERT_TRUE(steady.has_value());
+  if (log.acks_sent == 0) (void)log.wait_for(2s, [&log](const json&) { return log.acks_sent > 0; });
+  EXPECT_EQ(log.acks_sent, 1) << "the Config was not acknowledged";
+  const std::vector<int> intensity = steady->at("intensity").get<std::vector<int>>();
+  const std::vector<std::string> pattern = steady->at("pattern").get<std::vector<std::string>>();
+  ASSERT_EQ(intensity.size(), 16u);
+  EXPECT_EQ(pattern[12], "steady");
+  EXPECT_EQ(intensity[12], 100);  // 1.5 m gives 198, capped by the Config
+  EXPECT_EQ(steady->value("active", 0), 1);
+  child.signal(SIGTERM);
+  EXPECT_EQ(child.wait_exit(5s), std::optional<int>(0));
+  ::close(master);
 }
 
 }  // namespace

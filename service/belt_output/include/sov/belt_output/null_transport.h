@@ -1,7 +1,7 @@
 #pragma once
 // \brief A belt transport with no belt behind it: up from the first service(), it checks every frame
 // it is given (one whole frame: magic, length, CRC), counts it and keeps nothing; the belt never
-// answers. `sovd replay --belt-log` and sov-bench-belt drive BeltLink through it and record what the
+// answers. `sovd replay --belt-log` and sov-bench-belt-output drive BeltLink through it and record what the
 // link sent through BeltLink's sent-frame observer.
 
 #include "sov/belt_link/transport.h"

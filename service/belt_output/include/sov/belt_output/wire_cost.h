@@ -2,7 +2,7 @@
 // \brief What one protocol frame costs on each transport (docs/belt-protocol.md section 8): serial
 // bytes after COBS and the delimiter, classic CAN frames and their worst-case bits with bit stuffing
 // (Davis et al. 2007), USB full-speed packets. The bandwidth figures of the spec and of
-// sov-bench-belt come from here.
+// sov-bench-belt-output come from here.
 
 #include <cstddef>
 #include <cstdint>

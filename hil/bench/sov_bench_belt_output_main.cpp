@@ -1,4 +1,4 @@
-// sov-bench-belt: the belt link's encode-and-send path on scene frames (a recording's
+// sov-bench-belt-output: the belt link's encode-and-send path on scene frames (a recording's
 // gt/objects.jsonl or a replay's scene log: the same layout, FORMATS.md "Scene frame"), replayed at
 // their capture times through SceneEncoder and BeltLink into a NullTransport (no belt). Prints the
 // encode-and-send latency per scene (encode + submit + service, wall clock), the bytes per frame, the
@@ -94,7 +94,7 @@ std::vector<sov::scene::SceneFrame> full_scenes(std::size_t count) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  sov::cli::Parser p("sov-bench-belt", "SCENES.jsonl... [options]",
+  sov::cli::Parser p("sov-bench-belt-output", "SCENES.jsonl... [options]",
                      "Encodes and sends scene frames through the belt link at their capture times and\n"
                      "prints the latency per frame, bytes per frame, frames per second and bus loads.");
   p.set_positionals("SCENES.jsonl (gt/objects.jsonl of a recording, or a scene log)", 0, 1000);
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     return sov::cli::kUsageExit;
   }
   if (p.positionals().empty() == !full->has_value()) {
-    std::fprintf(stderr, "sov-bench-belt: give scene files or --full N\n");
+    std::fprintf(stderr, "sov-bench-belt-output: give scene files or --full N\n");
     return sov::cli::kUsageExit;
   }
   const double rate_hz = rate->value_or(15.0);
@@ -128,13 +128,13 @@ int main(int argc, char** argv) {
   for (const std::string& path : p.positionals()) {
     auto frames = sov::scene::read_scene_file(path);
     if (!frames) {
-      std::fprintf(stderr, "sov-bench-belt: %s\n", frames.error().message.c_str());
+      std::fprintf(stderr, "sov-bench-belt-output: %s\n", frames.error().message.c_str());
       return sov::cli::kUsageExit;
     }
     for (std::int64_t i = 0; i < repeat->value_or(1); ++i) run(*frames, rate_hz, totals);
   }
   if (totals.latency_us.empty() || totals.span_s <= 0) {
-    std::fprintf(stderr, "sov-bench-belt: no scenes\n");
+    std::fprintf(stderr, "sov-bench-belt-output: no scenes\n");
     return 1;
   }
   const double fps = static_cast<double>(totals.frames) / totals.span_s;
