@@ -20,4 +20,4 @@ sov_add_test(test_belt_end_to_end
   LABELS belt)
 target_include_directories(test_belt_end_to_end PRIVATE ${CMAKE_SOURCE_DIR}/tests/belt_sim
                                                         ${CMAKE_SOURCE_DIR}/tests/support)
-add_dependencies(test_belt_end_to_end sov-belt-sim sov-belt-play)
+add_dependencies(test_belt_end_to_end sov-belt-sim sov-belt-play sovd)

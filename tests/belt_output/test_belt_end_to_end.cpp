@@ -140,5 +140,37 @@ TEST(BeltEndToEnd, RightThenLeftOverAPtyWithLinkLostWhenTheHostDiesAndRecoveryWi
   EXPECT_EQ(belt.wait_exit(5s), std::optional<int>(0));
 }
 
+TEST(BeltEndToEnd, SovdReplayDrivesTheBeltLiveFromARecording) {
+  test::TempDir tmp;
+  test::write_small_recording(tmp / "rec", 8, 96, 64);  // 0.5 s at 15 Hz
+  test::ChildProcess belt(
+      {std::string(SOV_BIN_DIR) + "/sov-belt-sim", "--pty", "--actuators", "8", "--exit-after-ms", "60000"});
+  ASSERT_TRUE(belt.started());
+  const std::optional<std::string> first = belt.read_line(Clock::now() + 10s);
+  ASSERT_TRUE(first.has_value() && first->rfind("pty /dev/", 0) == 0) << first.value_or("no first line");
+  const std::string pty = first->substr(4);
+  const auto r = test::run_command(
+      std::string(SOV_BIN_DIR) + "/sovd replay " + (tmp / "rec").string() + " --belt serial:" + pty,
+      tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The link came up, the belt answered (BeltStatus, the Config's Ack), and every scene was offered.
+  EXPECT_THAT(r.err, ::testing::HasSubstr("state=up"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr("scenes_submitted=8 "));
+  EXPECT_THAT(r.err, ::testing::HasSubstr("acks_received=1 "));
+  EXPECT_THAT(r.err, ::testing::Not(::testing::HasSubstr("statuses_received=0 ")));
+  EXPECT_THAT(r.err, ::testing::HasSubstr("belt fw="));
+  test::SimLog log{belt, {}};
+  // Everything sovd sent is already in the belt's log: its last word was the Stopping heartbeat.
+  const auto stopped = log.wait_for(3s, [](const json& j) { return test::is_actuators(j, "stopped"); });
+  ASSERT_TRUE(stopped.has_value()) << "sovd's Stopping heartbeat did not silence the belt";
+  belt.signal(SIGTERM);
+  const auto exit_line = log.wait_for(5s, [](const json& j) { return j.value("event", "") == "exit"; });
+  ASSERT_TRUE(exit_line.has_value());
+  EXPECT_GE(exit_line->value("heartbeats", 0), 2);
+  EXPECT_EQ(exit_line->value("rx_crc_errors", -1), 0);
+  EXPECT_EQ(exit_line->value("rx_framing_errors", -1), 0);
+  EXPECT_EQ(exit_line->value("link_losses", -1), 0) << "an orderly stop is not a link loss";
+}
+
 }  // namespace
 }  // namespace sov::belt_output
