@@ -271,5 +271,19 @@ TEST(CanTransportVcan, ExchangesFramesOnARealVcan) {
   EXPECT_EQ(*got, status_frame(1));
 }
 
+TEST(CanTransportConfig, ClassicCanSendDeadlineCoversAFullSceneOnTheBus) {
+  TransportConfig short_deadline;
+  short_deadline.send_timeout = std::chrono::milliseconds(20);
+  EXPECT_EQ(CanTransport::effective_config(short_deadline, false).send_timeout,
+            CanTransport::kClassicCanMinSendTimeout);
+  // CAN FD carries a full scene in 9 frames: the caller's deadline stands.
+  EXPECT_EQ(CanTransport::effective_config(short_deadline, true).send_timeout, std::chrono::milliseconds(20));
+  // A longer deadline than the floor is kept.
+  TransportConfig long_deadline;
+  long_deadline.send_timeout = std::chrono::milliseconds(100);
+  EXPECT_EQ(CanTransport::effective_config(long_deadline, false).send_timeout,
+            std::chrono::milliseconds(100));
+}
+
 }  // namespace
 }  // namespace sov::belt_link

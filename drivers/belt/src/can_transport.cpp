@@ -30,9 +30,16 @@ std::uint32_t sum_errors(const belt::CanStats& s) {
 
 }  // namespace
 
+TransportConfig CanTransport::effective_config(TransportConfig config, bool use_fd) {
+  if (!use_fd && config.send_timeout < kClassicCanMinSendTimeout) {
+    config.send_timeout = kClassicCanMinSendTimeout;
+  }
+  return config;
+}
+
 CanTransport::CanTransport(std::string ifname, bool use_fd, const TransportConfig& config,
                            CanSocketOpener opener, CanIds ids)
-    : LinkTransport(config),
+    : LinkTransport(effective_config(config, use_fd)),
       ifname_(std::move(ifname)),
       use_fd_(use_fd),
       opener_(std::move(opener)),

@@ -54,6 +54,13 @@ struct CanBusCounters {
 
 class CanTransport final : public LinkTransport {
  public:
+  /// A full 32-object scene is 77 classic CAN frames, up to 10 400 bits with worst-case stuffing:
+  /// 20.8 ms at 500 kbit/s (docs/belt-protocol.md section 8). A shorter send deadline would time out
+  /// every full scene on a healthy bus, so classic CAN never uses less than this (1.5x the bus time).
+  static constexpr std::chrono::milliseconds kClassicCanMinSendTimeout{32};
+  /// The config this transport runs with: `config` with the classic-CAN floor on send_timeout applied.
+  static TransportConfig effective_config(TransportConfig config, bool use_fd);
+
   /// \param use_fd send CAN FD frames (the open fails with kUnsupported when the socket has none).
   CanTransport(std::string ifname, bool use_fd, const TransportConfig& config,
                CanSocketOpener opener = open_can_raw, CanIds ids = {});
