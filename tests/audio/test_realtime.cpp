@@ -1,0 +1,155 @@
+// The render callback allocates nothing and takes no lock (malloc and pthread_mutex_lock are
+// interposed in this test binary and counted while the callback runs); the triple buffer hands
+// over whole values only; the ALSA path runs against ALSA's `null` device.
+
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <pthread.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <thread>
+
+#include "audio_test_util.h"
+#include "sov/audio/audio_sink.h"
+#include "sov/audio/prompt_player.h"
+#include "sov/audio/render_thread.h"
+#include "sov/audio/triple_buffer.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SOV_AUDIO_HOOKS 0
+#else
+#define SOV_AUDIO_HOOKS 1
+#endif
+
+namespace {
+thread_local bool g_counting = false;
+std::atomic<int> g_allocs{0};
+std::atomic<int> g_locks{0};
+}  // namespace
+
+#if SOV_AUDIO_HOOKS
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  if (g_counting) g_allocs.fetch_add(1);
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  if (g_counting) g_allocs.fetch_add(1);
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  if (g_counting) g_allocs.fetch_add(1);
+  return __libc_realloc(p, n);
+}
+int pthread_mutex_lock(pthread_mutex_t* m) {
+  using Fn = int (*)(pthread_mutex_t*);
+  static Fn next = reinterpret_cast<Fn>(dlsym(RTLD_NEXT, "pthread_mutex_lock"));
+  if (g_counting) g_locks.fetch_add(1);
+  return next(m);
+}
+}
+#endif
+
+namespace sov::audio {
+namespace {
+
+using testing::frame_at;
+using testing::object_at;
+
+TEST(AudioRealtime, RenderCallbackDoesNotAllocateOrLock) {
+  if (!SOV_AUDIO_HOOKS) GTEST_SKIP() << "malloc interposition is not possible under AddressSanitizer";
+  AudioConfig c;
+  c.max_sources = 8;
+  auto engine = AudioEngine::create(c);
+  ASSERT_TRUE(engine);
+  auto synth = make_speech_synth("fake");
+  ASSERT_TRUE(synth);
+  auto prompts = PromptPlayer::create(**synth, c.sample_rate, 0.9f);
+  ASSERT_TRUE(prompts);
+  (*engine)->set_prompt_player(prompts->get());
+  std::vector<float> block(2 * static_cast<std::size_t>(c.block_frames));
+  // The hooks see something: an allocation outside the counted section is counted when asked to.
+  g_counting = true;
+  void* probe = std::malloc(64);
+  g_counting = false;
+  std::free(probe);
+  ASSERT_EQ(g_allocs.load(), 1);
+  g_allocs = 0;
+  for (int round = 0; round < 20; ++round) {
+    std::vector<scene::SceneObject> objects;
+    for (int i = 0; i < 8; ++i) objects.push_back(object_at(i + 1, -70 + 20 * i + round, 1.0 + 0.5 * i));
+    if (round == 10) objects.push_back(object_at(99, 10, 1.0, scene::ObjectClass::kNegative));
+    (*engine)->submit(frame_at(round, objects));  // the pipeline's side: may allocate
+    if (round == 5) (*prompts)->request(Prompt::kCameraLost);
+    g_counting = true;
+    for (int b = 0; b < 4; ++b) (*engine)->render(block.data(), block.size() / 2);
+    g_counting = false;
+  }
+  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(g_locks.load(), 0);
+  EXPECT_EQ((*prompts)->prompts_started(), 1u);
+}
+
+struct Pair {
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  std::array<std::uint64_t, 64> pad{};
+};
+
+TEST(AudioRealtime, TripleBufferHandsOverWholeNewestValues) {
+  TripleBuffer<Pair> tb;
+  constexpr std::uint64_t kN = 200000;
+  std::thread writer([&] {
+    for (std::uint64_t i = 1; i <= kN; ++i) {
+      Pair& p = tb.write_slot();
+      p.a = i;
+      p.pad.fill(i);
+      p.b = i;
+      tb.publish();
+    }
+  });
+  std::uint64_t last = 0;
+  bool torn = false, backwards = false;
+  while (last < kN) {
+    if (!tb.fetch()) continue;
+    const Pair& p = tb.read_slot();
+    torn = torn || p.a != p.b || p.pad[31] != p.a;
+    backwards = backwards || p.a <= last;
+    last = p.a;
+  }
+  writer.join();
+  EXPECT_FALSE(torn);
+  EXPECT_FALSE(backwards);
+  EXPECT_FALSE(tb.fetch());  // nothing newer
+}
+
+TEST(AudioAlsa, RenderThreadPlaysIntoTheNullDevice) {
+  AudioConfig c;
+  auto engine = AudioEngine::create(c);
+  ASSERT_TRUE(engine);
+  auto sink = make_audio_sink("alsa:null", c.sample_rate);
+  if (!sink) GTEST_SKIP() << sink.error().message;
+  RenderThread thread(**engine, **sink);
+  thread.start();
+  (*engine)->submit(frame_at(0, {object_at(1, 30, 2.0)}));
+  while (thread.stats().blocks < 50) std::this_thread::yield();
+  thread.stop();
+  const RenderStats s = thread.stats();
+  EXPECT_FALSE(s.sink_failed);
+  EXPECT_GE(s.blocks, 50u);
+  EXPECT_GE((*sink)->stats().frames_written, 50u * static_cast<unsigned>(c.block_frames));
+  EXPECT_GE(s.last_latency_ms, 0.0);
+  EXPECT_TRUE((*sink)->close());
+}
+
+TEST(AudioSink, FactoryRefusesUnknownSpecs) {
+  EXPECT_FALSE(make_audio_sink("speaker", 48000));
+  EXPECT_TRUE(make_audio_sink("null", 48000));
+}
+
+}  // namespace
+}  // namespace sov::audio
