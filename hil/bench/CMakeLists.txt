@@ -7,3 +7,8 @@ sov_add_executable(sov-bench
 sov_add_executable(sov-belt-bench
   SOURCES belt_bench_main.cpp
   DEPS sov_belt_link sov_eval sov_common)
+
+# sov-audio-bench: audio rendering CPU share of one core for N sources, ALSA latency (issue 6).
+sov_add_executable(sov-audio-bench
+  SOURCES audio_bench_main.cpp
+  DEPS sov_audio sov_common)

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "audio_test_util.h"
@@ -40,7 +41,9 @@ Interaural measure(const WavData& w, std::size_t from) {
     el += double(w.samples[2 * i]) * w.samples[2 * i];
     er += double(w.samples[2 * i + 1]) * w.samples[2 * i + 1];
   }
-  return {1000.0 * best_lag / w.sample_rate, 10.0 * std::log10(er / el)};
+  const Interaural m{1000.0 * best_lag / w.sample_rate, 10.0 * std::log10(er / el)};
+  std::printf("interaural: right leads by %.3f ms, right louder by %.2f dB\n", m.lag_ms, m.level_db);
+  return m;
 }
 
 WavData render_wav(double azimuth_deg, const char* name) {

@@ -1,8 +1,11 @@
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "sov/audio/wav_file.h"
 #include "sov/datasets/import.h"
 #include "sov/eval/disparity_metrics.h"
 #include "sov/replay/replay.h"
@@ -64,14 +67,17 @@ TEST(SovdReplay, WritesASceneLineAndAFullResolutionDisparityMapPerFrame) {
   EXPECT_FALSE(fs::exists(tmp / "scene.jsonl.partial")) << "no temporary file is left behind";
 }
 
+/// A small simulated recording (320x180) of `frames` frames in tmp/rec.
+test::RunResult simulate_boxes_and_poles(const TempDir& tmp, int frames) {
+  return test::run_command((test::bin_dir() / "sov-sim").string() +
+                               " --scenario boxes_and_poles --seed 3 --frames " + std::to_string(frames) +
+                               " --width 320 --height 180 --out " + (tmp / "rec").string(),
+                           tmp.path());
+}
+
 TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
   TempDir tmp;
-  const auto sim =
-      test::run_command((test::bin_dir() / "sov-sim").string() +
-                            " --scenario boxes_and_poles --seed 3 --frames 3 --width 320 --height 180"
-                            " --out " +
-                            (tmp / "rec").string(),
-                        tmp.path());
+  const auto sim = simulate_boxes_and_poles(tmp, 3);
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const auto r =
       test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
@@ -99,6 +105,45 @@ TEST(SovdReplay, WritesOneLabelImagePerFrameWithTheGroundOfASimulatedStreet) {
     const cv::Mat ours = labels(bottom) == 65535, theirs = truth(bottom) == 65535;
     EXPECT_GT(cv::countNonZero(ours & theirs), 0.9 * cv::countNonZero(theirs));
     EXPECT_GT(cv::countNonZero(ours & theirs), 0.8 * cv::countNonZero(ours | theirs));
+  }
+}
+
+TEST(SovdReplay, AudioWavIsSampleAccurateWithTheSceneTimestampsAndDeterministic) {
+  TempDir tmp;
+  const auto sim = simulate_boxes_and_poles(tmp, 4);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  std::vector<std::string> bytes;
+  for (const char* name : {"a.wav", "b.wav"}) {
+    const auto r =
+        test::run_command(sovd() + " replay " + (tmp / "rec").string() + " --scene-log " +
+                              (tmp / "scene.jsonl").string() + " --audio-wav " + (tmp / name).string(),
+                          tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(tmp / name, std::ios::binary);
+    bytes.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  EXPECT_EQ(bytes[0], bytes[1]) << "the same recording gives the same samples";
+  auto wav = audio::read_wav(tmp / "a.wav");
+  ASSERT_TRUE(wav.ok()) << wav.error().message;
+  EXPECT_EQ(wav->sample_rate, 48000);
+  EXPECT_EQ(wav->channels, 2);
+  std::vector<TimestampNs> t;
+  bool any_object = false;
+  for (const std::string& line : lines_of(tmp / "scene.jsonl")) {
+    auto f = scene::parse_scene_frame(line);
+    ASSERT_TRUE(f.ok());
+    t.push_back(f->t);
+    any_object = any_object || !f->objects.empty();
+  }
+  ASSERT_EQ(t.size(), 4u);
+  // The last frame sounds for one frame interval: the file ends at sample (t3 - t0) + (t3 - t2).
+  const auto samples = [](TimestampNs dt) { return (dt * 48000 + 500'000'000) / 1'000'000'000; };
+  const std::int64_t last = samples(t[3] - t[0]);
+  EXPECT_EQ(static_cast<std::int64_t>(wav->frames()), last + samples(t[3] - t[2]));
+  float peak = 0;
+  for (float v : wav->samples) peak = std::max(peak, std::abs(v));
+  if (any_object) {
+    EXPECT_GT(peak, 0.f);
   }
 }
 

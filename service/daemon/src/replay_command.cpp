@@ -21,12 +21,13 @@ int replay_command(int argc, const char* const* argv) {
   p.add_option("--trajectory", "FILE", "TUM trajectory `t tx ty tz qx qy qz qw`, first frame = world");
   p.add_option("--labels-dir", "DIR",
                "one uint16 PNG a frame: scene labels, 65535 = ground, else the object id, 0 = none");
-  p.add_option("--audio-wav", "FILE", "rendered audio (not in this build yet)");
+  p.add_option("--audio-wav", "FILE",
+               "the spatial audio, 48 kHz stereo 16-bit WAV, sample-accurate with the scene timestamps");
   p.add_option("--belt-log", "FILE", "belt frames sent (not in this build yet)");
   p.add_option("--max-frames", "N", "stop after N frames");
   p.add_option("--config", "FILE", "configuration file (not in this build yet)");
   if (auto code = p.parse_or_exit_code(argc, argv, 2)) return *code;
-  for (const char* later : {"--audio-wav", "--belt-log", "--config"}) {
+  for (const char* later : {"--belt-log", "--config"}) {
     if (p.has(later)) {
       std::cerr << "sovd replay: " << later << " is not available in this build yet\n";
       return cli::kUsageExit;
@@ -39,6 +40,7 @@ int replay_command(int argc, const char* const* argv) {
   if (auto v = p.value("--fused-depth-dir")) options.fused_depth_dir = *v;
   if (auto v = p.value("--trajectory")) options.trajectory = *v;
   if (auto v = p.value("--labels-dir")) options.labels_dir = *v;
+  if (auto v = p.value("--audio-wav")) options.audio_wav = *v;
   auto max_frames = p.int_value("--max-frames", 0, INT64_MAX);
   if (!max_frames) {
     std::cerr << max_frames.error().message << "\n";

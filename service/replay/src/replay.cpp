@@ -13,7 +13,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
   if (!reader) return reader.error();
 
   ReplayOutputs outputs({options.scene_log, options.disparity_dir, options.fused_depth_dir,
-                         options.trajectory, options.labels_dir});
+                         options.trajectory, options.labels_dir, options.audio_wav});
   if (auto s = outputs.open(); !s) return s.error();
 
   pipeline::Pipeline pipe(reader->calibration(), options.config);

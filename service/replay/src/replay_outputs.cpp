@@ -35,6 +35,7 @@ ReplayOutputs::ReplayOutputs(const ReplayOutputPaths& paths) {
   if (paths.disparity_dir) disparity_ = std::make_unique<FrameImageDir>(*paths.disparity_dir);
   if (paths.fused_depth_dir) fused_depth_ = std::make_unique<FrameImageDir>(*paths.fused_depth_dir);
   if (paths.labels_dir) labels_ = std::make_unique<FrameImageDir>(*paths.labels_dir);
+  audio_wav_path_ = paths.audio_wav;
 }
 
 Status ReplayOutputs::open() {
@@ -45,6 +46,11 @@ Status ReplayOutputs::open() {
   for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (!d) continue;
     if (auto s = d->open(); !s) return s;
+  }
+  if (audio_wav_path_) {
+    auto w = audio::SceneWavWriter::open(*audio_wav_path_);
+    if (!w) return w.error();
+    audio_wav_ = std::move(*w);
   }
   return {};
 }
@@ -60,6 +66,9 @@ Status write_line(AtomicTextFile& file, const std::string& line) {
 }  // namespace
 
 Status ReplayOutputs::add_scene(const scene::SceneFrame& frame) {
+  if (audio_wav_) {
+    if (auto s = audio_wav_->add(frame); !s) return s;
+  }
   if (!scene_log_) return {};
   return write_line(*scene_log_, scene::to_json_line(frame));
 }
@@ -88,6 +97,9 @@ Status ReplayOutputs::commit() {
   for (AtomicTextFile* f : {scene_log_.get(), trajectory_.get()}) {
     if (!f) continue;
     if (auto s = f->commit(); !s) return s;
+  }
+  if (audio_wav_) {
+    if (auto s = audio_wav_->commit(); !s) return s;
   }
   for (FrameImageDir* d : {disparity_.get(), fused_depth_.get(), labels_.get()}) {
     if (d) d->keep();

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "sov/audio/scene_wav_writer.h"
 #include "sov/common/atomic_file.h"
 #include "sov/common/result.h"
 #include "sov/scene/scene_frame.h"
@@ -40,6 +41,7 @@ struct ReplayOutputPaths {
   std::optional<std::filesystem::path> fused_depth_dir;
   std::optional<std::filesystem::path> trajectory;
   std::optional<std::filesystem::path> labels_dir;
+  std::optional<std::filesystem::path> audio_wav;
 };
 
 class ReplayOutputs {
@@ -63,6 +65,8 @@ class ReplayOutputs {
   std::unique_ptr<FrameImageDir> disparity_;
   std::unique_ptr<FrameImageDir> fused_depth_;
   std::unique_ptr<FrameImageDir> labels_;
+  std::optional<std::filesystem::path> audio_wav_path_;
+  std::unique_ptr<audio::SceneWavWriter> audio_wav_;
 };
 
 /// uint16 PNG encoding of a depth map (FORMATS.md): millimetres, rounded, 0 where there is none or

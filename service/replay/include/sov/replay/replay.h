@@ -23,6 +23,8 @@ struct ReplayOptions {
   std::optional<std::filesystem::path> trajectory;
   /// One uint16 PNG a frame of the scene labels (sov/scene/labels.h): 65535 ground, object ids.
   std::optional<std::filesystem::path> labels_dir;
+  /// 48 kHz stereo WAV of the spatial audio (sov/audio), sample-accurate with the scene timestamps.
+  std::optional<std::filesystem::path> audio_wav;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };
