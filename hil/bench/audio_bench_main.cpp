@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   p.add_option("--sources", "N", "spatialised sources (default 8)");
   p.add_option("--seconds", "S", "audio to render (default 20)");
   p.add_option("--alsa", "DEVICE", "also play 2 s into this ALSA device and report the latency");
-  if (auto code = p.parse_or_exit_code(argc, argv, 2)) return *code;
+  if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
   auto sources = p.int_value("--sources", 1, 9);
   auto seconds = p.int_value("--seconds", 1, 3600);
   if (!sources || !seconds) {
@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
       static_cast<std::size_t>(secs) * static_cast<std::size_t>(config.sample_rate) / block;
   const std::size_t blocks_per_frame = static_cast<std::size_t>(config.sample_rate) / 30 / block;
   double render_s = 0, submit_s = 0;
+  float peak = 0;
   int frame = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
     if (b % blocks_per_frame == 0) {
@@ -86,10 +87,12 @@ int main(int argc, char** argv) {
     const double t0 = thread_cpu_s();
     (*engine)->render(out.data(), block);
     render_s += thread_cpu_s() - t0;
+    for (float v : out) peak = std::max(peak, std::abs(v));
   }
   std::printf("sources %d, %d s of 48 kHz stereo audio, block %zu frames, HRIR %d taps (file %d)\n", n, secs,
               block, (*engine)->hrtf().taps(), (*engine)->hrtf().file_taps());
   std::printf("render thread: %.3f s CPU = %.2f %% of one core\n", render_s, 100.0 * render_s / secs);
+  std::printf("peak sample %.3f (full scale 1)\n", peak);
   std::printf("pipeline side (encode + HRIR lookup, %d frames): %.3f ms a frame\n", frame,
               1000.0 * submit_s / frame);
 

@@ -73,6 +73,23 @@ TEST(AudioEncoder, AlertsPreEmptAndTheBeaconComesOnRequest) {
   EXPECT_NEAR(s.sources[1].direction.azimuth_deg, -15.0, 1e-9);
 }
 
+TEST(AudioEncoder, HeadHeightObjectsNearbyAreAlertsFarOnesAreNot) {
+  AudioConfig c;
+  auto branch = object_at(1, 10, 1.5);
+  branch.head_height = true;
+  auto far_branch = object_at(2, -10, 6.0);
+  far_branch.head_height = true;
+  SoundScene s;
+  encode_scene(frame_at(0, {far_branch, object_at(3, 0, 1.0)}), c, false, s);
+  ASSERT_EQ(s.count, 2u);
+  EXPECT_FALSE(s.sources[0].alert || s.sources[1].alert);
+  EXPECT_EQ(s.sources[1].kind, SoundKind::kHeadHeight);  // its own timbre, by distance
+  encode_scene(frame_at(0, {far_branch, object_at(3, 0, 1.0), branch}), c, false, s);
+  ASSERT_EQ(s.count, 1u);
+  EXPECT_TRUE(s.sources[0].alert);
+  EXPECT_EQ(s.sources[0].key, 1);
+}
+
 /// First frame at or after `from` whose 32-sample mean |x| (both ears) passes `threshold`.
 std::size_t onset(const std::vector<float>& x, std::size_t from, double threshold) {
   for (std::size_t i = from; i + 32 < x.size() / 2; ++i) {

@@ -8,6 +8,20 @@
 
 namespace sov::audio {
 
+namespace {
+
+/// Identity up to 0.7, then a tanh knee towards 1: many loud sources near one ear never clip
+/// (memoryless and continuous in value and slope, so it adds no click).
+float soft_limit(float x) {
+  constexpr float kKnee = 0.7f;
+  const float a = std::abs(x);
+  if (a <= kKnee) return x;
+  const float y = kKnee + (1.f - kKnee) * std::tanh((a - kKnee) / (1.f - kKnee));
+  return x < 0 ? -y : y;
+}
+
+}  // namespace
+
 SceneRenderer::SceneRenderer(const AudioConfig& config)
     : config_(config),
       tables_(std::make_unique<std::array<Wavetable, kSoundKindCount>>()),
@@ -92,8 +106,8 @@ void SceneRenderer::render_block(float* out, int frames) {
   const auto master = static_cast<float>(config_.master_gain);
   for (int n = 0; n < frames; ++n) {
     duck_ += 0.001f * (duck_target_ - duck_);
-    out[2 * n] *= master * duck_;
-    out[2 * n + 1] *= master * duck_;
+    out[2 * n] = soft_limit(out[2 * n] * master * duck_);
+    out[2 * n + 1] = soft_limit(out[2 * n + 1] * master * duck_);
   }
   clock_ += static_cast<std::uint64_t>(frames);
 }
