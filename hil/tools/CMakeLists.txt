@@ -25,3 +25,6 @@ sov_add_executable(sov-eval-scene
 sov_add_executable(sov-eval-footprint
   SOURCES sov_eval_footprint_main.cpp
   DEPS sov_pipeline sov_eval sov_scene sov_recording sov_common OpenCV::core)
+sov_add_executable(sov-audio-render
+  SOURCES sov_audio_render_main.cpp
+  DEPS sov_audio sov_scene sov_common)

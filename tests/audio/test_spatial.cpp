@@ -5,9 +5,11 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "audio_test_util.h"
 #include "sov/audio/wav_file.h"
+#include "test_support.h"
 
 namespace sov::audio {
 namespace {
@@ -79,6 +81,28 @@ TEST(AudioSpatial, ObstacleAtMinus60LeftLeads) {
   EXPECT_LE(m.lag_ms, -0.3);
   EXPECT_GE(m.lag_ms, -0.7);
   EXPECT_LT(m.level_db, -3.0);
+}
+
+TEST(AudioSpatial, SceneLogWithAnObstacleAtPlus60RendersRightLeading) {
+  // The same check through the serialised scene log (FORMATS.md) and sov-audio-render.
+  sov::test::TempDir tmp;
+  {
+    std::ofstream log(tmp / "scene.jsonl");
+    for (int i = 0; i < 15; ++i) {
+      log << scene::to_json_line(frame_at(i * 33'333'333LL, {object_at(4, 60.0, 2.0)})) << "\n";
+    }
+  }
+  const auto r =
+      sov::test::run_command((sov::test::bin_dir() / "sov-audio-render").string() + " " +
+                                 (tmp / "scene.jsonl").string() + " --out " + (tmp / "a.wav").string(),
+                             tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto w = read_wav(tmp / "a.wav");
+  ASSERT_TRUE(w) << w.error().message;
+  const Interaural m = measure(*w, 4800);
+  EXPECT_GE(m.lag_ms, 0.3);
+  EXPECT_LE(m.lag_ms, 0.7);
+  EXPECT_GT(m.level_db, 3.0);
 }
 
 TEST(AudioSpatial, StraightAheadIsBalanced) {
