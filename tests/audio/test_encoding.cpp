@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "audio_test_util.h"
 #include "sov/audio/scene_encoder.h"
@@ -147,7 +148,10 @@ TEST(AudioAlerts, NegativeObstacleAlertStartsWithin100msAndPreEmpts) {
   (*alone)->submit(frame_at(1, {hole}));
   const auto with = testing::render(**both, 24000);
   const auto ref = testing::render(**alone, 24000);
-  const std::size_t start = onset(with, 0, 0.01);
+  // The alert's onset, measured where nothing else sounds (`with` still has the obstacle's
+  // 2 ms fade at the start); from 40 ms on the two are the same samples (checked below).
+  const std::size_t start = onset(ref, 0, 0.01);
+  std::printf("alert audible %.1f ms after the frame\n", 1000.0 * static_cast<double>(start) / c.sample_rate);
   EXPECT_LT(start, static_cast<std::size_t>(c.sample_rate / 10));  // within 100 ms of the frame
   // Pre-empted: once the obstacle has faded (40 ms), what is heard is the alert alone.
   double max_diff = 0;

@@ -57,6 +57,24 @@ TEST(AudioPrompts, ScenesAreDuckedWhileSpeaking) {
   EXPECT_NEAR(ratio, c.prompt_duck_gain, 0.05);
 }
 
+TEST(AudioPrompts, AlertsHoldThePromptsBack) {
+  AudioConfig c;
+  auto engine = AudioEngine::create(c);
+  ASSERT_TRUE(engine);
+  auto synth = make_speech_synth("fake");
+  ASSERT_TRUE(synth);
+  auto player = PromptPlayer::create(**synth, c.sample_rate, 1.0f);
+  ASSERT_TRUE(player);
+  (*engine)->set_prompt_player(player->get());
+  (*engine)->submit(testing::frame_at(0, {testing::object_at(1, 0, 1.0, scene::ObjectClass::kNegative)}));
+  (*player)->request(Prompt::kLowBattery);
+  testing::render(**engine, 24000);
+  EXPECT_EQ((*player)->prompts_started(), 0u) << "no prompt over an alert";
+  (*engine)->submit(testing::frame_at(1, {}));  // the hole is gone
+  testing::render(**engine, 24000);
+  EXPECT_EQ((*player)->prompts_started(), 1u);
+}
+
 TEST(AudioPrompts, EspeakSynthesisesEveryPrompt) {
   auto synth = make_speech_synth("espeak");
   if (!synth) GTEST_SKIP() << synth.error().message;

@@ -35,9 +35,11 @@ void AudioEngine::render(float* out, std::size_t frames) {
     renderer_.set_scene(scene);
     pickup_delay_ns_.store(monotonic_now_ns() - scene.published_ns, std::memory_order_relaxed);
   }
-  if (prompts_) renderer_.set_duck(prompts_->speaking() ? static_cast<float>(config_.prompt_duck_gain) : 1.f);
+  // Alerts pre-empt the prompts too: a prompt waits (or pauses) while an alert sounds.
+  const bool prompting = prompts_ && !renderer_.alert_active();
+  renderer_.set_duck(prompting && prompts_->speaking() ? static_cast<float>(config_.prompt_duck_gain) : 1.f);
   renderer_.render(out, frames);
-  if (prompts_) prompts_->mix(out, frames);
+  if (prompting) prompts_->mix(out, frames);
 }
 
 }  // namespace sov::audio

@@ -86,10 +86,16 @@ void SceneRenderer::render(float* out, std::size_t frames) {
   }
 }
 
+bool SceneRenderer::alert_active() const {
+  for (const auto& v : *voices_) {
+    if (v.active() && v.source().alert) return true;
+  }
+  return false;
+}
+
 void SceneRenderer::render_block(float* out, int frames) {
   const double rate = config_.sample_rate;
-  bool alert = false;
-  for (const auto& v : *voices_) alert = alert || (v.active() && v.source().alert);
+  const bool alert = alert_active();
   const double radius = scan_radius_m(clock_);
   const double ping_m = config_.scan_speed_mps * config_.scan_ping_s;
   for (auto& v : *voices_) {

@@ -33,6 +33,8 @@ class SceneRenderer {
   void set_duck(float gain) { duck_target_ = gain; }
 
   std::uint64_t clock() const { return clock_; }  ///< samples rendered so far
+  /// True while an alert voice sounds (it pre-empts the other sources and the prompts).
+  bool alert_active() const;
   /// Radius of the scanning sphere at a sample clock, metres.
   double scan_radius_m(std::uint64_t clock) const;
 
