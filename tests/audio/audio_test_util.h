@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sov/audio/audio_engine.h"
+#include "sov/audio/prompt_player.h"
 #include "sov/audio/scene_audio_track.h"
 #include "sov/scene/scene_frame.h"
 
@@ -46,6 +47,28 @@ inline double rms(const std::vector<float>& x, int channel, std::size_t from, st
   double s = 0;
   for (std::size_t i = from; i < to; ++i) s += double(x[2 * i + channel]) * x[2 * i + channel];
   return std::sqrt(s / static_cast<double>(to - from));
+}
+
+/// An engine with the fake voice's prompts mixed in.
+struct SpeakingEngine {
+  std::unique_ptr<AudioEngine> engine;
+  std::unique_ptr<SpeechSynth> synth;
+  std::unique_ptr<PromptPlayer> prompts;
+};
+
+inline Result<SpeakingEngine> speaking_engine(const AudioConfig& c, float prompt_gain) {
+  SpeakingEngine e;
+  auto engine = AudioEngine::create(c);
+  if (!engine) return engine.error();
+  auto synth = make_speech_synth("fake");
+  if (!synth) return synth.error();
+  auto prompts = PromptPlayer::create(**synth, c.sample_rate, prompt_gain);
+  if (!prompts) return prompts.error();
+  e.engine = std::move(*engine);
+  e.synth = std::move(*synth);
+  e.prompts = std::move(*prompts);
+  e.engine->set_prompt_player(e.prompts.get());
+  return e;
 }
 
 }  // namespace sov::audio::testing

@@ -59,20 +59,15 @@ TEST(AudioPrompts, ScenesAreDuckedWhileSpeaking) {
 
 TEST(AudioPrompts, AlertsHoldThePromptsBack) {
   AudioConfig c;
-  auto engine = AudioEngine::create(c);
-  ASSERT_TRUE(engine);
-  auto synth = make_speech_synth("fake");
-  ASSERT_TRUE(synth);
-  auto player = PromptPlayer::create(**synth, c.sample_rate, 1.0f);
-  ASSERT_TRUE(player);
-  (*engine)->set_prompt_player(player->get());
-  (*engine)->submit(testing::frame_at(0, {testing::object_at(1, 0, 1.0, scene::ObjectClass::kNegative)}));
-  (*player)->request(Prompt::kLowBattery);
-  testing::render(**engine, 24000);
-  EXPECT_EQ((*player)->prompts_started(), 0u) << "no prompt over an alert";
-  (*engine)->submit(testing::frame_at(1, {}));  // the hole is gone
-  testing::render(**engine, 24000);
-  EXPECT_EQ((*player)->prompts_started(), 1u);
+  auto e = testing::speaking_engine(c, 1.0f);
+  ASSERT_TRUE(e) << e.error().message;
+  e->engine->submit(testing::frame_at(0, {testing::object_at(1, 0, 1.0, scene::ObjectClass::kNegative)}));
+  e->prompts->request(Prompt::kLowBattery);
+  testing::render(*e->engine, 24000);
+  EXPECT_EQ(e->prompts->prompts_started(), 0u) << "no prompt over an alert";
+  e->engine->submit(testing::frame_at(1, {}));  // the hole is gone
+  testing::render(*e->engine, 24000);
+  EXPECT_EQ(e->prompts->prompts_started(), 1u);
 }
 
 TEST(AudioPrompts, EspeakSynthesisesEveryPrompt) {

@@ -64,13 +64,10 @@ TEST(AudioRealtime, RenderCallbackDoesNotAllocateOrLock) {
   if (!SOV_AUDIO_HOOKS) GTEST_SKIP() << "malloc interposition is not possible under AddressSanitizer";
   AudioConfig c;
   c.max_sources = 8;
-  auto engine = AudioEngine::create(c);
-  ASSERT_TRUE(engine);
-  auto synth = make_speech_synth("fake");
-  ASSERT_TRUE(synth);
-  auto prompts = PromptPlayer::create(**synth, c.sample_rate, 0.9f);
-  ASSERT_TRUE(prompts);
-  (*engine)->set_prompt_player(prompts->get());
+  auto speaking = testing::speaking_engine(c, 0.9f);
+  ASSERT_TRUE(speaking) << speaking.error().message;
+  AudioEngine* engine = speaking->engine.get();
+  PromptPlayer* prompts = speaking->prompts.get();
   std::vector<float> block(2 * static_cast<std::size_t>(c.block_frames));
   // The hooks see something: an allocation outside the counted section is counted when asked to.
   g_counting = true;
@@ -83,15 +80,15 @@ TEST(AudioRealtime, RenderCallbackDoesNotAllocateOrLock) {
     std::vector<scene::SceneObject> objects;
     for (int i = 0; i < 8; ++i) objects.push_back(object_at(i + 1, -70 + 20 * i + round, 1.0 + 0.5 * i));
     if (round == 10) objects.push_back(object_at(99, 10, 1.0, scene::ObjectClass::kNegative));
-    (*engine)->submit(frame_at(round, objects));  // the pipeline's side: may allocate
-    if (round == 5) (*prompts)->request(Prompt::kCameraLost);
+    engine->submit(frame_at(round, objects));  // the pipeline's side: may allocate
+    if (round == 5) prompts->request(Prompt::kCameraLost);
     g_counting = true;
-    for (int b = 0; b < 4; ++b) (*engine)->render(block.data(), block.size() / 2);
+    for (int b = 0; b < 4; ++b) engine->render(block.data(), block.size() / 2);
     g_counting = false;
   }
   EXPECT_EQ(g_allocs.load(), 0);
   EXPECT_EQ(g_locks.load(), 0);
-  EXPECT_EQ((*prompts)->prompts_started(), 1u);
+  EXPECT_EQ(prompts->prompts_started(), 1u);
 }
 
 struct Pair {
