@@ -30,7 +30,7 @@ struct AudioConfig {
   int block_frames = 256;  ///< one render block (5.3 ms at 48 kHz); filters crossfade across one
   std::size_t max_sources = 5;
   EncodingMode mode = EncodingMode::kContinuous;
-  double master_gain = 0.5;  ///< one near source ahead peaks at about -12 dBFS
+  double master_gain = 0.5;  ///< one source at 1 m, 70 deg to a side, peaks at 0.45 full scale
 
   /// Distance -> loudness and pulse rate: near sounds loud and fast, far quiet and slow.
   double near_m = 0.5;
