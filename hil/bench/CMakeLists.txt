@@ -13,3 +13,8 @@ sov_add_executable(sov-belt-bench
 sov_add_executable(sov-bench-belt-output
   SOURCES sov_bench_belt_output_main.cpp
   DEPS sov_belt_output sov_eval sov_scene sov_common)
+
+# sov-audio-bench: audio rendering CPU share of one core for N sources, ALSA latency (issue 6).
+sov_add_executable(sov-audio-bench
+  SOURCES audio_bench_main.cpp
+  DEPS sov_audio sov_common)

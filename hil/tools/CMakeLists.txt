@@ -28,3 +28,7 @@ sov_add_executable(sov-eval-footprint
 sov_add_executable(sov-belt-play
   SOURCES sov_belt_play_main.cpp
   DEPS sov_belt_output sov_belt_link sov_scene sov_common)
+
+sov_add_executable(sov-audio-render
+  SOURCES sov_audio_render_main.cpp
+  DEPS sov_audio sov_scene sov_common)

@@ -1,6 +1,6 @@
 sov_add_test(replay_test
   SOURCES replay_test.cpp
-  DEPS sov_replay sov_datasets sov_eval sov_belt_protocol nlohmann_json::nlohmann_json OpenCV::imgcodecs
+  DEPS sov_replay sov_audio sov_datasets sov_eval sov_belt_protocol nlohmann_json::nlohmann_json OpenCV::imgcodecs
        OpenCV::imgproc
   TIMEOUT 600)
 target_include_directories(replay_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)

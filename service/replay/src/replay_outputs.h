@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "belt_log_output.h"
+#include "sov/audio/scene_wav_writer.h"
 #include "sov/common/atomic_file.h"
 #include "sov/common/result.h"
 #include "sov/scene/scene_frame.h"
@@ -42,6 +43,7 @@ struct ReplayOutputPaths {
   std::optional<std::filesystem::path> trajectory;
   std::optional<std::filesystem::path> labels_dir;
   std::optional<std::filesystem::path> belt_log;
+  std::optional<std::filesystem::path> audio_wav;
 };
 
 class ReplayOutputs {
@@ -67,6 +69,8 @@ class ReplayOutputs {
   std::unique_ptr<FrameImageDir> disparity_;
   std::unique_ptr<FrameImageDir> fused_depth_;
   std::unique_ptr<FrameImageDir> labels_;
+  std::optional<std::filesystem::path> audio_wav_path_;
+  std::unique_ptr<audio::SceneWavWriter> audio_wav_;
 };
 
 /// uint16 PNG encoding of a depth map (FORMATS.md): millimetres, rounded, 0 where there is none or

@@ -29,6 +29,8 @@ struct ReplayOptions {
   /// recording's timestamps and each scene goes out through BeltLink on its own thread, on the wall
   /// clock (a scene the pipeline delivers more than 200 ms after its frame started is dropped).
   std::optional<std::string> belt_spec;
+  /// 48 kHz stereo WAV of the spatial audio (sov/audio), sample-accurate with the scene timestamps.
+  std::optional<std::filesystem::path> audio_wav;
   std::int64_t max_frames = -1;  ///< < 0: every frame
   pipeline::PipelineConfig config;
 };
