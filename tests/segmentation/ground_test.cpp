@@ -223,10 +223,38 @@ TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
   for (int i = 10; i < 20; ++i) EXPECT_EQ(ctx.is_ground[static_cast<std::size_t>(i)], 0) << i;
   EXPECT_EQ(ctx.is_ground[20], 1);
   EXPECT_NEAR(ctx.height[12], 0.6, 1e-5);
-  cv::Mat labels = cv::Mat::zeros(g.size, CV_16UC1);
-  paint_ground(ctx, sp, GroundConfig{}, labels);
+  cv::Mat labels = cv::Mat::zeros(g.size, CV_16UC1), loose;
+  paint_ground(ctx, sp, GroundConfig{}, labels, loose);
   EXPECT_EQ(labels.at<std::uint16_t>(600, 100), scene::kLabelGround);
   EXPECT_EQ(labels.at<std::uint16_t>(600, 1003), scene::kLabelNone);
+  // The points 0.2 m up are ground for the obstacles but outside the label band (0.075 m up at
+  // 3 m): painted loose; one of them taken by an object's foot keeps the object's id.
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 120), scene::kLabelGround);
+  EXPECT_EQ(loose.at<std::uint8_t>(600, 120), 1);
+  EXPECT_EQ(loose.at<std::uint8_t>(600, 100), 0);
+  labels.at<std::uint16_t>(600, 121) = 7;
+  drop_loose_ground(labels, loose);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 100), scene::kLabelGround);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 120), scene::kLabelNone);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 121), 7);
+}
+
+TEST(GroundLabels, TheLabelBandIsNarrowerThanTheInlierBandAndWidensWithTheDisparityError) {
+  const GroundConfig c;
+  pipeline::RectifiedGeometry g = geometry();  // 1 px of disparity: 1.5 cm of height a metre at 1.6 m
+  const LabelBand band(c, 1.6, g);
+  // A box's foot 10 cm up and a kerb's road 12 cm down are no ground near by ...
+  EXPECT_FALSE(band.contains(0.10f, 1.5f));
+  EXPECT_FALSE(band.contains(-0.12f, 1.5f));
+  EXPECT_TRUE(band.contains(0.04f, 1.5f));
+  EXPECT_TRUE(band.contains(-0.08f, 1.5f));
+  // ... while the ground's noise 5 m ahead still is.
+  EXPECT_TRUE(band.contains(0.09f, 5.0f));
+  EXPECT_TRUE(band.contains(-0.15f, 5.0f));
+  EXPECT_FALSE(band.contains(0.15f, 5.0f));
+  // At a quarter of the resolution a pixel of disparity is four times the height error.
+  g.f_px = 175;
+  EXPECT_TRUE(LabelBand(c, 1.6, g).contains(0.10f, 1.5f));
 }
 
 TEST(GroundLabels, APreviousPixelAboveOrLeftOfTheImageCarriesNoLabel) {

@@ -76,11 +76,16 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
 }
 
 void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,
-                  const GroundConfig& config, cv::Mat& labels) {
+                  const GroundConfig& config, cv::Mat& labels, cv::Mat& loose) {
+  loose = cv::Mat::zeros(labels.size(), CV_8UC1);
   if (!ctx.ground) return;
+  const LabelBand band(config, ctx.ground->d, ctx.geometry);
   const auto& pts = *ctx.points;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (ctx.is_ground[i] != 0) paint_point(labels, pts[i].pixel, 2, scene::kLabelGround);
+    if (ctx.is_ground[i] == 0) continue;
+    paint_point(labels, pts[i].pixel, 2, scene::kLabelGround);
+    const bool in_band = band.contains(ctx.height[i], pts[i].p_cam.z());
+    paint_point<std::uint8_t>(loose, pts[i].pixel, 2, in_band ? 0 : 1);
   }
   if (ground_superpixels.empty() || ctx.disparity == nullptr) return;
   const GroundModel& g = *ctx.ground;
@@ -92,6 +97,8 @@ void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& grou
     const float* drow = ctx.disparity->ptr<float>(v);
     auto* lrow = labels.ptr<std::uint16_t>(v);
     auto* lrow2 = v + 1 < labels.rows ? labels.ptr<std::uint16_t>(v + 1) : nullptr;
+    std::uint8_t* mrow[2] = {loose.ptr<std::uint8_t>(v),
+                             lrow2 != nullptr ? loose.ptr<std::uint8_t>(v + 1) : nullptr};
     const int* srow = ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
     const double y = (v + 1.0 - geo.cy) * inv_f;
     const double base = g.up.y() * y + g.up.z();
@@ -104,11 +111,33 @@ void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& grou
       const double z = fb / drow[u];
       const double h = (g.up.x() * (u + 1.0 - geo.cx) * inv_f + base) * z + g.d;
       if (std::abs(h) >= config.grow_max_m) continue;
+      // In the band the current disparity confirms the ground (a point painted loose included);
+      // outside it a pixel newly painted ground is loose.
+      const std::uint8_t is_loose = band.contains(static_cast<float>(h), static_cast<float>(z)) ? 0 : 1;
       const int u1 = std::min(u + 1, labels.cols - 1);
       for (int uu = u; uu <= u1; ++uu) {
-        if (lrow[uu] == scene::kLabelNone) lrow[uu] = scene::kLabelGround;
-        if (lrow2 != nullptr && lrow2[uu] == scene::kLabelNone) lrow2[uu] = scene::kLabelGround;
+        for (int r = 0; r < 2; ++r) {
+          std::uint16_t* l = r == 0 ? lrow : lrow2;
+          if (l == nullptr) continue;
+          if (l[uu] == scene::kLabelNone) {
+            l[uu] = scene::kLabelGround;
+            mrow[r][uu] = is_loose;
+          } else if (l[uu] == scene::kLabelGround && is_loose == 0) {
+            mrow[r][uu] = 0;
+          }
+        }
       }
+    }
+  }
+}
+
+void drop_loose_ground(cv::Mat& labels, const cv::Mat& loose) {
+  if (loose.size() != labels.size()) return;
+  for (int v = 0; v < labels.rows; ++v) {
+    auto* lrow = labels.ptr<std::uint16_t>(v);
+    const std::uint8_t* mrow = loose.ptr<std::uint8_t>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      if (mrow[u] != 0 && lrow[u] == scene::kLabelGround) lrow[u] = scene::kLabelNone;
     }
   }
 }

@@ -17,19 +17,43 @@ namespace sov::segmentation {
 std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundConfig& config,
                                               const SceneVolume& voi);
 
+/// \brief The label image's ground band (GroundConfig::label_above_m ... label_below_px) of a
+/// frame: fixed margins widened by a disparity error's height error at the point's range.
+class LabelBand {
+ public:
+  LabelBand(const GroundConfig& config, double camera_height_m, const pipeline::RectifiedGeometry& g)
+      : above_(config.label_above_m),
+        below_(config.label_below_m),
+        above_per_m_(static_cast<float>(config.label_above_px * camera_height_m / (g.f_px * g.baseline_m))),
+        below_per_m_(static_cast<float>(config.label_below_px * camera_height_m / (g.f_px * g.baseline_m))) {}
+  /// Whether a point `height_m` above the plane at camera z `z_m` is in the band.
+  bool contains(float height_m, float z_m) const {
+    return height_m <= above_ + above_per_m_ * z_m && height_m >= -(below_ + below_per_m_ * z_m);
+  }
+
+ private:
+  float above_, below_, above_per_m_, below_per_m_;
+};
+
 /// Writes kLabelGround into `labels` (CV_16U, input size) on the ground points' pixels and on the
 /// pixels of ground superpixels whose current disparity lies within grow_max_m of the plane.
+/// `loose` (CV_8U, input size) gets 1 on those of them outside the label band (in_label_band):
+/// the obstacles' feet walk over them (object_feet.h), then drop_loose_ground unlabels the rest.
 void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,
-                  const GroundConfig& config, cv::Mat& labels);
+                  const GroundConfig& config, cv::Mat& labels, cv::Mat& loose);
+
+/// Sets the pixels of `labels` that are still ground and `loose` to kLabelNone.
+void drop_loose_ground(cv::Mat& labels, const cv::Mat& loose);
 
 /// Writes `label` on the input-size block a model point stands for (`scale` px square around
-/// `pixel`, the point's projection).
-inline void paint_point(cv::Mat& labels, const cv::Point2i& pixel, int scale, std::uint16_t label) {
+/// `pixel`, the point's projection); T is the image's element type (std::uint16_t for labels).
+template <typename T = std::uint16_t>
+inline void paint_point(cv::Mat& labels, const cv::Point2i& pixel, int scale, T label) {
   const int u0 = std::max(0, pixel.x - scale / 2), v0 = std::max(0, pixel.y - scale / 2);
   const int u1 = std::min(labels.cols - 1, pixel.x + (scale - 1) / 2),
             v1 = std::min(labels.rows - 1, pixel.y + (scale - 1) / 2);
   for (int v = v0; v <= v1; ++v) {
-    auto* row = labels.ptr<std::uint16_t>(v);
+    T* row = labels.ptr<T>(v);
     for (int u = u0; u <= u1; ++u) row[u] = label;
   }
 }

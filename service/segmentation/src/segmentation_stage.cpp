@@ -137,7 +137,8 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
 
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
   out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
-  paint_ground(ctx, ground_sp, m.config.ground, out.labels);
+  cv::Mat loose_ground;
+  paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
       out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
@@ -151,6 +152,7 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   }
   out.objects = std::move(obs.objects);
   extend_obstacle_feet(out.labels, disp.disparity, out.objects);
+  drop_loose_ground(out.labels, loose_ground);  // after the feet: they walk over the loose ground
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();
   for (std::uint8_t gnd : ctx.is_ground) out.ground_points += gnd;

@@ -20,6 +20,16 @@ struct GroundConfig {
   /// ... but only to points within this of the plane: the growth catches uneven and sloping ground,
   /// never the foot of a pole that shares a superpixel with the pavement.
   float grow_max_m = 0.30f;
+  /// The label image's ground is narrower than inlier_m: a point (or pixel) is painted ground when
+  /// it lies at most label_above_m above the plane and label_below_m below it, each widened by the
+  /// height error of label_above_px (label_below_px) of disparity at its range, camera height * z /
+  /// (f * baseline) a pixel (1.5 cm a metre at 1280 px, four times that at 320 px). The 15 cm band
+  /// paints the foot of every box, pole and wall and the floor of a kerb's road or a shallow
+  /// pothole as ground (the points in it still stay out of the obstacles). On seed 11 the ground's
+  /// own pixels lie within +-5 cm of the fitted plane at 2-4 m, the objects' feet spread evenly
+  /// over 5-30 cm above it.
+  float label_above_m = 0.03f, label_above_px = 1.0f;
+  float label_below_m = 0.08f, label_below_px = 1.3f;
   /// Every this-th pixel in both directions feeds the V-disparity histogram.
   int histogram_step = 4;
   /// Bin size of the V-disparity's disparity axis (px at input resolution).
