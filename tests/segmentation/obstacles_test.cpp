@@ -195,6 +195,51 @@ TEST(Obstacles, ABoxAgainstAWallAlongThePathIsAnObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.6, 0.06);
 }
 
+TEST(Obstacles, ATrunkWithALongBranchInOnePlaneIsNoWall) {
+  // The points of a trunk and its branch lie on one vertical plane 2.3 m wide and 2.2 m tall, but
+  // only the trunk's slice of it is tall: no surface to follow, a tree and a head-height branch.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.3f, 0.0f, 2.2f, 3.0f});   // the trunk
+  scene.add({-1.0f, 1.0f, 1.4f, 1.6f, 3.0f});  // the branch reaching over the path
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  for (const auto& o : objects) EXPECT_EQ(o.object_class, scene::ObjectClass::kObstacle);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 0.0, 0.06);
+  EXPECT_FALSE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 1.15, 0.06);
+}
+
+TEST(Obstacles, APolesDepthSmearedAlongItsRayIsNoWall) {
+  // Stereo noise spreads a pole's points along its viewing ray, 3.2-5.2 m: in the top view a line
+  // 2 m long with points from the ground to 2 m all along it, but seen end-on.
+  SyntheticScene scene;
+  for (float z = 3.2f; z <= 5.2f; z += 0.05f) scene.add({-0.15f * z / 4.0f, -0.1f * z / 4.0f, 0.0f, 2.0f, z});
+  const auto objects = objects_of(scene);
+  ASSERT_FALSE(objects.empty());
+  for (const auto& o : objects) EXPECT_EQ(o.object_class, scene::ObjectClass::kObstacle);
+  ObstacleConfig end_on;
+  end_on.wall_min_view_width_m = 0;
+  const auto walls = objects_of(scene, end_on);
+  EXPECT_TRUE(std::any_of(walls.begin(), walls.end(),
+                          [](const auto& o) { return o.object_class == scene::ObjectClass::kWall; }));
+}
+
+TEST(Obstacles, TwoWallsMeetingAtACornerAreTwoWalls) {
+  // The wall beside the path and the wall across it ahead touch at the corner: two surfaces.
+  SyntheticScene scene;
+  scene.add_side_wall(1.5f, 1.5f, 4.5f, 0.0f, 2.2f);
+  scene.add({-1.0f, 1.5f, 0.0f, 2.2f, 4.5f});
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[0].center[2], 4.5, 0.05);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[1].center[0], 1.5, 0.06);
+}
+
 TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {
   SyntheticScene scene;
   scene.add({-0.5f, -0.1f, 0.0f, 1.7f, 3.0f, true});

@@ -1,6 +1,7 @@
 #include "object_properties.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -55,37 +56,36 @@ bool is_wall(const FrameContext& ctx, const std::vector<int>& members, const Obs
   for (int i : members) scratch.push_back(along.dot(pts[static_cast<std::size_t>(i)].p_cam));
   const auto [w0, w1] = quantile_range(scratch, config.extent_percentile);
   if (w1 - w0 < config.wall_min_width_m) return false;
+  // Seen across the line of sight over wall_min_view_width_m (wall_planes.h): not the depth smear
+  // of a pole along its viewing ray.
+  const Eigen::Vector3d along_d = along.cast<double>();
+  const Eigen::Vector3d mid = mean - along_d.dot(mean) * along_d - up.dot(mean) * up;
+  const Eigen::Vector3d end0 = mid + static_cast<double>(w0) * along_d,
+                        end1 = mid + static_cast<double>(w1) * along_d;
+  const double across = end0.cross(end1).norm() / std::max(1e-3, 0.5 * (end0.norm() + end1.norm()));
+  if (across < config.wall_min_view_width_m) return false;
   scratch.clear();
   for (int i : members) scratch.push_back(upf.dot(pts[static_cast<std::size_t>(i)].p_cam));
   const auto [h0, h1] = quantile_range(scratch, config.extent_percentile);
   return h1 - h0 >= config.wall_min_height_m;
 }
 
-}  // namespace
-
-scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
-                                      const ObstacleConfig& config, std::vector<float>& scratch) {
-  scene::SceneObject o;
-  if (members.empty()) return o;
-  const auto& pts = *ctx.points;
-  // Image box of the blocks the points stand for (paint_point's 2 px block: pixel - 1 .. pixel).
-  int u0 = ctx.geometry.size.width, v0 = ctx.geometry.size.height, u1 = 0, v1 = 0;
-  std::size_t dynamic = 0;
-  for (int i : members) {
-    const fusion::SegmentationPoint& p = pts[static_cast<std::size_t>(i)];
-    u0 = std::min(u0, p.pixel.x - 1);
-    v0 = std::min(v0, p.pixel.y - 1);
-    u1 = std::max(u1, p.pixel.x + 1);
-    v1 = std::max(v1, p.pixel.y + 1);
-    dynamic += p.dynamic ? 1 : 0;
-  }
-  // The statistics from an even subsample of a large object's points.
+std::vector<int> even_subsample(const std::vector<int>& members) {
   const std::size_t stride = std::max<std::size_t>(1, members.size() / kMaxStatisticsPoints);
   std::vector<int> sampled;
   sampled.reserve(members.size() / stride + 1);
   for (std::size_t k = 0; k < members.size(); k += stride) sampled.push_back(members[k]);
-  // The image box over the same robust range as the 3-D box: a few stray points (a halo of stereo
-  // fattening, a wrong superpixel) must not stretch it.
+  return sampled;
+}
+
+/// Image box of the blocks the points stand for (paint_point's 2 px block: pixel - 1 .. pixel),
+/// over the same robust range as the 3-D box (from `sampled`): a few stray points (a halo of
+/// stereo fattening, a wrong superpixel) must not stretch it.
+std::array<double, 4> robust_image_box(const FrameContext& ctx, const std::vector<int>& members,
+                                       const std::vector<int>& sampled, const ObstacleConfig& config,
+                                       std::vector<float>& scratch) {
+  const auto& pts = *ctx.points;
+  int u0 = ctx.geometry.size.width, v0 = ctx.geometry.size.height, u1 = 0, v1 = 0;
   if (config.extent_percentile > 0 && sampled.size() >= 20) {
     scratch.clear();
     for (int i : sampled) scratch.push_back(static_cast<float>(pts[static_cast<std::size_t>(i)].pixel.x));
@@ -95,11 +95,46 @@ scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector
     const auto [vl, vh] = quantile_range(scratch, config.extent_percentile);
     u0 = static_cast<int>(ul) - 1, u1 = static_cast<int>(uh) + 1, v0 = static_cast<int>(vl) - 1,
     v1 = static_cast<int>(vh) + 1;
+  } else {
+    for (int i : members) {
+      const fusion::SegmentationPoint& p = pts[static_cast<std::size_t>(i)];
+      u0 = std::min(u0, p.pixel.x - 1);
+      v0 = std::min(v0, p.pixel.y - 1);
+      u1 = std::max(u1, p.pixel.x + 1);
+      v1 = std::max(v1, p.pixel.y + 1);
+    }
   }
-  o.bbox[0] = std::max(0, u0);
-  o.bbox[1] = std::max(0, v0);
-  o.bbox[2] = std::min(ctx.geometry.size.width, u1);
-  o.bbox[3] = std::min(ctx.geometry.size.height, v1);
+  return {static_cast<double>(std::max(0, u0)), static_cast<double>(std::max(0, v0)),
+          static_cast<double>(std::min(ctx.geometry.size.width, u1)),
+          static_cast<double>(std::min(ctx.geometry.size.height, v1))};
+}
+
+}  // namespace
+
+double image_fill(const FrameContext& ctx, const std::vector<int>& members, const ObstacleConfig& config,
+                  std::vector<float>& scratch) {
+  if (members.empty()) return 0.0;
+  const std::array<double, 4> b = robust_image_box(ctx, members, even_subsample(members), config, scratch);
+  return fill_of_box(b, members.size());
+}
+
+double fill_of_box(const std::array<double, 4>& bbox, std::size_t points) {
+  constexpr double kBlockPixels = 4.0;  // the fused model's 2x2 block
+  const double area = (bbox[2] - bbox[0]) * (bbox[3] - bbox[1]);
+  return area > 0 ? kBlockPixels * static_cast<double>(points) / area : 1.0;
+}
+
+scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
+                                      const ObstacleConfig& config, std::vector<float>& scratch) {
+  scene::SceneObject o;
+  if (members.empty()) return o;
+  const auto& pts = *ctx.points;
+  std::size_t dynamic = 0;
+  for (int i : members) dynamic += pts[static_cast<std::size_t>(i)].dynamic ? 1 : 0;
+  // The statistics from an even subsample of a large object's points.
+  const std::vector<int> sampled = even_subsample(members);
+  const std::array<double, 4> box = robust_image_box(ctx, members, sampled, config, scratch);
+  for (int k = 0; k < 4; ++k) o.bbox[k] = box[static_cast<std::size_t>(k)];
   for (int k = 0; k < 3; ++k) {
     scratch.clear();
     for (int i : sampled) scratch.push_back(pts[static_cast<std::size_t>(i)].p_cam[k]);

@@ -3,6 +3,8 @@
 // azimuth, and the classes wall (a near-vertical plane, wide, tall and flat), head height (the
 // lower edge above head_height_lower_m) and dynamic.
 
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +18,13 @@ namespace sov::segmentation {
 /// The object of the points `members` (indices into ctx.points), id 0. `scratch` is reused.
 scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
                                       const ObstacleConfig& config, std::vector<float>& scratch);
+
+/// The share of the robust image box of the points `members` that their blocks (the fused
+/// model's 2x2 block each) cover: a surface seen whole fills its box, a sparse halo does not.
+double image_fill(const FrameContext& ctx, const std::vector<int>& members, const ObstacleConfig& config,
+                  std::vector<float>& scratch);
+/// The same share for `points` points in the image box `bbox` (u0, v0, u1, v1).
+double fill_of_box(const std::array<double, 4>& bbox, std::size_t points);
 
 /// The camera-frame box of an object (centre +- size / 2).
 struct ObjectBox {

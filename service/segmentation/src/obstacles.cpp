@@ -44,13 +44,6 @@ std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::
   return best;
 }
 
-/// The share of an object's image box its points' 2x2 blocks (the fused model's) cover.
-double fill(const scene::SceneObject& o, std::size_t points) {
-  constexpr double kBlockPixels = 4.0;
-  const double area = static_cast<double>(o.bbox[2] - o.bbox[0]) * static_cast<double>(o.bbox[3] - o.bbox[1]);
-  return area > 0 ? kBlockPixels * static_cast<double>(points) / area : 1.0;
-}
-
 }  // namespace
 
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
@@ -88,6 +81,28 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   }
 }
 
+void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& config,
+                                 UDisparityRegions& regions, std::vector<float>& scratch) {
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));
+  for (std::size_t i = 0; i < regions.point_region.size(); ++i) {
+    const int r = regions.point_region[i];
+    if (r >= 0 && regions.region_hanging[static_cast<std::size_t>(r)] != 0) {
+      members[static_cast<std::size_t>(r)].push_back(static_cast<int>(i));
+    }
+  }
+  std::vector<std::uint8_t> drop(members.size(), 0);
+  bool any = false;
+  for (std::size_t r = 0; r < members.size(); ++r) {
+    if (members[r].empty()) continue;
+    drop[r] = image_fill(ctx, members[r], config, scratch) < config.head_height_min_fill;
+    any = any || drop[r] != 0;
+  }
+  if (!any) return;
+  for (int& r : regions.point_region) {
+    if (r >= 0 && drop[static_cast<std::size_t>(r)] != 0) r = -1;
+  }
+}
+
 ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& ids) {
   const auto start = std::chrono::steady_clock::now();
   ObstacleResult out;
@@ -112,6 +127,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   regions.region_wall.resize(static_cast<std::size_t>(regions.count), 1);
   const auto t_histogram = std::chrono::steady_clock::now();
   const int raw_regions = regions.count;
+  drop_sparse_hanging_regions(ctx, config_, regions, scratch_);
   merge_close_regions(ctx, config_, regions);
   const auto t_merge = std::chrono::steady_clock::now();
   if (config_.superpixel_refine) refine_over_superpixels(ctx, selected, regions.count, regions.point_region);
@@ -128,7 +144,9 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   for (std::size_t r = 0; r < members.size(); ++r) {
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
     scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
-    if (o.head_height && fill(o, members[r].size()) < config_.head_height_min_fill) continue;
+    if (o.head_height && fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
+                             config_.head_height_min_fill)
+      continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);

@@ -88,9 +88,13 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
     b.sum_sq += hd * hd.transpose();
   }
   // A wall is a boundary to follow, never part of a cluster of the objects beside it.
-  std::vector<std::uint8_t> wall(r_count);
-  for (std::size_t r = 0; r < r_count; ++r)
+  // Two wall planes are two walls (the wall ahead and the one beside the path meet at a corner),
+  // whatever joins them.
+  std::vector<std::uint8_t> wall(r_count), plane(r_count);
+  for (std::size_t r = 0; r < r_count; ++r) {
+    plane[r] = regions.region_wall[r];
     wall[r] = regions.region_wall[r] != 0 || wall_like(boxes[r], config);
+  }
   // Union-find over the pairs; the boxes of a merged group grow, so repeat until nothing merges.
   std::vector<int> parent(r_count);
   std::iota(parent.begin(), parent.end(), 0);
@@ -101,7 +105,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
       if (parent[a] != static_cast<int>(a) || boxes[a].empty()) continue;
       for (std::size_t b = a + 1; b < r_count; ++b) {
         if (parent[b] != static_cast<int>(b) || boxes[b].empty()) continue;
-        if (wall[a] != wall[b]) continue;
+        if (wall[a] != wall[b] || (plane[a] != 0 && plane[b] != 0)) continue;
         const Box3 &A = boxes[a], &B = boxes[b];
         if (regions.region_hanging[a] != regions.region_hanging[b]) {
           // A hanging part joins a standing one only sitting on it (a person's head on the
@@ -117,6 +121,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
         if (!close) continue;
         parent[b] = static_cast<int>(a);
         regions.region_hanging[a] = regions.region_hanging[a] != 0 && regions.region_hanging[b] != 0;
+        plane[a] = plane[a] != 0 || plane[b] != 0;
         boxes[a].add(B);
         boxes[b] = Box3{};
         merged = true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,6 +13,13 @@ constexpr double kMinDepthM = 0.25;         // nearer points fall in the last di
 constexpr double kFartherDisparity = 0.85;  // the background is this much farther (disparity ratio)
 constexpr double kSupportDepthM = 0.3;      // standing points this near in depth can hold a cell up
 constexpr float kSupportGapM = 0.10f;       // ... when they reach this near under its lowest point
+// ... and stand in a neighbouring column; a sparse cell (its points fill less than
+// head_height_min_fill of its column's pixels between its highest and lowest point) also when
+// they stand this near in the image's columns: stereo fattening leaves a halo of points at a
+// trunk's depth some pixels beside it, hanging where the background behind is far, while a sign
+// or a branch hanging from the trunk is a surface seen whole.
+constexpr int kHaloColumnsPx = 12;
+constexpr double kBlockPixels = 4.0;  // a point of the fused model stands for a 2x2 block
 
 /// Dilation then erosion of a CV_8U occupancy, in place.
 void close_occupancy(cv::Mat& occupancy, int dilate, int erode) {
@@ -40,12 +48,12 @@ bool free_below(const FrameContext& ctx, const fusion::SegmentationPoint& p) {
 }  // namespace
 
 bool UDisparity::supported(int row, int col, float min_top_m, int r0, double bin_px, double fb, int rows,
-                           int cols, const int* standing) const {
+                           int cols, int col_reach, const int* standing) const {
   // Disparity d = fb / z moves by d^2 dz / fb for a depth change dz.
   const double d = (row + r0 + 0.5) * bin_px;
   const int reach = static_cast<int>(std::ceil(d * d * kSupportDepthM / fb / bin_px));
   for (int r = std::max(0, row - reach); r <= std::min(rows - 1, row + reach); ++r) {
-    for (int c = std::max(0, col - 1); c <= std::min(cols - 1, col + 1); ++c) {
+    for (int c = std::max(0, col - col_reach); c <= std::min(cols - 1, col + col_reach); ++c) {
       const int k = r * cols + c;
       if (standing[k] > 0 && top_[static_cast<std::size_t>(k)] >= min_top_m) return true;
     }
@@ -117,6 +125,8 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   const auto cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   lowest_.assign(cells, -1);
   top_.assign(cells, -1.0f);
+  v_lo_.assign(cells, std::numeric_limits<int>::max());
+  v_hi_.assign(cells, -1);
   auto* count = count_.ptr<int>();
   auto* standing = standing_.ptr<int>();
   for (std::size_t i = 0; i < n; ++i) {
@@ -125,6 +135,8 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     cell_[i] = k;
     ++count[k];
     if (!have_height || ctx.height[i] < config.head_height_lower_m) ++standing[k];
+    v_lo_[static_cast<std::size_t>(k)] = std::min(v_lo_[static_cast<std::size_t>(k)], pts[i].pixel.y);
+    v_hi_[static_cast<std::size_t>(k)] = std::max(v_hi_[static_cast<std::size_t>(k)], pts[i].pixel.y);
     float& top = top_[static_cast<std::size_t>(k)];
     top = std::max(top, have_height ? ctx.height[i] : 0.0f);
     int& low = lowest_[static_cast<std::size_t>(k)];
@@ -144,9 +156,11 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     if (count[k] < min_cell || standing[k] != 0) continue;
     const int low = lowest_[static_cast<std::size_t>(k)];
     if (low < 0 || !free_below(ctx, pts[static_cast<std::size_t>(low)])) continue;
-    hanging[static_cast<std::size_t>(k)] =
-        !supported(k / cols, k % cols, ctx.height[static_cast<std::size_t>(low)] - kSupportGapM, r0, bin_px,
-                   fb, rows, cols, standing);
+    const float min_top = ctx.height[static_cast<std::size_t>(low)] - kSupportGapM;
+    const auto kk = static_cast<std::size_t>(k);
+    const double fill = kBlockPixels * count[k] / (cpb * (v_hi_[kk] - v_lo_[kk] + 2.0));
+    const int reach = fill < config.head_height_min_fill ? std::max(1, kHaloColumnsPx / cpb) : 1;
+    hanging[kk] = !supported(k / cols, k % cols, min_top, r0, bin_px, fb, rows, cols, reach, standing);
   }
   int offset = 0;
   out.region_hanging.clear();

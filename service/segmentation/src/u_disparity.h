@@ -36,13 +36,14 @@ class UDisparity {
 
  private:
   std::vector<int> cell_;  ///< per point: cell index, -1 none
-  /// Is a standing cell of about the same column and depth (disparity row) as (row, col) as high
-  /// as min_top_m (its highest point above the ground)?
+  /// Is a standing cell of about the same depth (disparity row) as (row, col), at most col_reach
+  /// columns from it, as high as min_top_m (its highest point above the ground)?
   bool supported(int row, int col, float min_top_m, int r0, double bin_px, double fb, int rows, int cols,
-                 const int* standing) const;
+                 int col_reach, const int* standing) const;
 
-  std::vector<int> lowest_;  ///< per cell: its lowest point, -1 none
-  std::vector<float> top_;   ///< per cell: its highest point's height, -1 none
+  std::vector<int> lowest_;       ///< per cell: its lowest point, -1 none
+  std::vector<float> top_;        ///< per cell: its highest point's height, -1 none
+  std::vector<int> v_lo_, v_hi_;  ///< per cell: its points' highest and lowest image row
   cv::Mat count_, standing_, occupied_, labels_;
 };
 

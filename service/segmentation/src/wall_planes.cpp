@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <tuple>
@@ -15,6 +16,9 @@ constexpr int kMaxWalls = 3;
 constexpr std::size_t kCheckedLines = 6;
 constexpr float kMinPairDistanceM = 0.5f;  // the two points that define a candidate line
 constexpr float kMaxRunGapM = 0.4f;        // a wall is contiguous along its line
+constexpr float kSameLineCos = 0.996f;     // lines within 5 deg and wall_inlier_m are one
+constexpr float kBinM = 0.2f;              // slices along a wall for its height (wall_extent)
+constexpr int kMaxBins = 256;
 
 struct TopPoint {
   float l, f, h;  ///< lateral, forward, height (heading frame)
@@ -27,40 +31,89 @@ struct WallLine {
   float along(float l, float f) const { return -nf * l + nl * f; }
 };
 
-/// The widest contiguous run of `t` (sorted in place) with gaps under kMaxRunGapM: its ends.
-std::pair<float, float> widest_run(std::vector<float>& t) {
-  std::sort(t.begin(), t.end());
-  std::pair<float, float> best{0, 0};
-  std::size_t start = 0;
-  for (std::size_t k = 1; k <= t.size(); ++k) {
-    if (k == t.size() || t[k] - t[k - 1] > kMaxRunGapM) {
-      if (t[k - 1] - t[start] > best.second - best.first) best = {t[start], t[k - 1]};
-      start = k;
-    }
+/// Refits `line` to its inliers (least squares in the top view: the points' principal direction
+/// through their centroid). A line through two noisy points of a long wall leaves its far part
+/// outside the tolerance.
+void refit(const std::vector<TopPoint>& sample, float tol, WallLine& line) {
+  double n = 0, sl = 0, sf = 0, sll = 0, sff = 0, slf = 0;
+  for (const TopPoint& p : sample) {
+    if (line.distance(p.l, p.f) >= tol) continue;
+    n += 1, sl += p.l, sf += p.f, sll += p.l * p.l, sff += p.f * p.f, slf += p.l * p.f;
   }
-  return best;
+  if (n < 2) return;
+  const double ml = sl / n, mf = sf / n;
+  const double cll = sll / n - ml * ml, cff = sff / n - mf * mf, clf = slf / n - ml * mf;
+  // The direction of largest spread; the normal is across it.
+  const double angle = 0.5 * std::atan2(2.0 * clf, cll - cff);
+  line.nl = static_cast<float>(-std::sin(angle));
+  line.nf = static_cast<float>(std::cos(angle));
+  line.c = static_cast<float>(line.nl * ml + line.nf * mf);
 }
 
-/// Is `line` a wall: its inliers' widest contiguous run (t0, t1, set on the line) at least
-/// wall_min_width_m wide and wall_min_height_m tall?
+std::size_t count_inliers(const std::vector<TopPoint>& sample, float tol, const WallLine& line) {
+  std::size_t inliers = 0;
+  for (const TopPoint& p : sample) inliers += line.distance(p.l, p.f) < tol ? 1 : 0;
+  return inliers;
+}
+
+/// Is `line` a wall? Its inliers, in kBinM slices along it, are a surface: the slices at least
+/// wall_min_height_m tall (their lowest to highest inlier) cover at least wall_min_width_m of one
+/// run of slices along the line (gaps under kMaxRunGapM); the slices that are not tall (the strip
+/// over a box before the wall, the near end cut by the image) belong to the run but do not count.
+/// A trunk with its branch has one tall slice, however long the branch. t0, t1 are set to the
+/// run's ends.
 bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleConfig& config, WallLine& line,
                  std::vector<float>& along, std::vector<float>& heights) {
   along.clear();
+  heights.clear();
+  float t_min = std::numeric_limits<float>::max(), t_max = std::numeric_limits<float>::lowest();
   for (const TopPoint& p : sample) {
-    if (line.distance(p.l, p.f) < tol) along.push_back(line.along(p.l, p.f));
+    if (line.distance(p.l, p.f) >= tol) continue;
+    along.push_back(line.along(p.l, p.f));
+    heights.push_back(p.h);
+    t_min = std::min(t_min, along.back());
+    t_max = std::max(t_max, along.back());
   }
   if (along.size() < 2) return false;
-  std::tie(line.t0, line.t1) = widest_run(along);
-  if (line.t1 - line.t0 < config.wall_min_width_m) return false;
-  heights.clear();
-  for (const TopPoint& p : sample) {
-    const float t = line.along(p.l, p.f);
-    if (line.distance(p.l, p.f) < tol && t >= line.t0 && t <= line.t1) heights.push_back(p.h);
+  const int bins = std::min(kMaxBins, static_cast<int>((t_max - t_min) / kBinM) + 1);
+  struct Slice {
+    int n = 0;
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  };
+  std::vector<Slice> slices(static_cast<std::size_t>(bins));
+  for (std::size_t k = 0; k < along.size(); ++k) {
+    Slice& s =
+        slices[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((along[k] - t_min) / kBinM)))];
+    ++s.n;
+    s.lo = std::min(s.lo, heights[k]);
+    s.hi = std::max(s.hi, heights[k]);
   }
-  if (heights.size() < 2) return false;
-  std::sort(heights.begin(), heights.end());
-  const auto q = static_cast<std::size_t>(config.extent_percentile * static_cast<float>(heights.size() - 1));
-  return heights[heights.size() - 1 - q] - heights[q] >= config.wall_min_height_m;
+  const int max_gap = static_cast<int>(kMaxRunGapM / kBinM);
+  int best_first = -1, best_last = -1, best_tall = 0;
+  int first = -1, tall = 0, last_occupied = -1;
+  const auto close_run = [&] {
+    if (first >= 0 && tall > best_tall) best_first = first, best_last = last_occupied, best_tall = tall;
+  };
+  for (int b = 0; b < bins; ++b) {
+    const Slice& s = slices[static_cast<std::size_t>(b)];
+    if (s.n == 0) continue;
+    if (last_occupied < 0 || b - last_occupied - 1 > max_gap) close_run(), first = b, tall = 0;
+    last_occupied = b;
+    if (s.n >= 2 && s.hi - s.lo >= config.wall_min_height_m) ++tall;
+  }
+  close_run();
+  if (static_cast<float>(best_tall) * kBinM < config.wall_min_width_m) return false;
+  line.t0 = t_min + static_cast<float>(best_first) * kBinM;
+  line.t1 = t_min + static_cast<float>(best_last + 1) * kBinM;
+  // Seen across the line of sight: the depth smear of a pole along its viewing ray is a tall,
+  // wide "surface" in the top view that covers next to no width of the view.
+  const auto point_at = [&](float t) {
+    return Eigen::Vector2f(line.c * line.nl - t * line.nf, line.c * line.nf + t * line.nl);
+  };
+  const Eigen::Vector2f a = point_at(line.t0), b = point_at(line.t1);
+  const float across =
+      std::abs(a.x() * b.y() - a.y() * b.x()) / std::max(1e-3f, 0.5f * (a.norm() + b.norm()));
+  return across >= config.wall_min_view_width_m;
 }
 
 }  // namespace
@@ -87,6 +140,7 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
   std::vector<WallLine> walls;
   std::vector<float> along, heights;
   std::vector<std::pair<std::size_t, WallLine>> lines;
+  std::vector<WallLine> checked;
   while (static_cast<int>(walls.size()) < kMaxWalls && sample.size() >= 2) {
     std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
     lines.clear();
@@ -96,18 +150,22 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       if (len < kMinPairDistanceM) continue;
       WallLine line{df / len, -dl / len, 0, 0, 0};
       line.c = line.nl * a.l + line.nf * a.f;
-      std::size_t inliers = 0;
-      for (const TopPoint& p : sample) inliers += line.distance(p.l, p.f) < tol ? 1 : 0;
-      lines.emplace_back(inliers, line);
+      refit(sample, tol, line);
+      lines.emplace_back(count_inliers(sample, tol, line), line);
     }
-    // The best supported lines in turn: the first that is a wall (the plane of a sign or of a
-    // box's face may have more points than a dark wall).
-    const std::size_t checked = std::min<std::size_t>(kCheckedLines, lines.size());
-    std::partial_sort(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(checked), lines.end(),
-                      [](const auto& a, const auto& b) { return a.first > b.first; });
+    // The best supported distinct lines in turn: the first that is a wall (the plane of a sign or
+    // of a box's face may have more points than a dark wall; refitted, many candidates settle on
+    // it: one check for all of them).
+    std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     std::optional<WallLine> found;
-    for (std::size_t k = 0; k < checked && !found; ++k) {
+    checked.clear();
+    for (std::size_t k = 0; k < lines.size() && checked.size() < kCheckedLines && !found; ++k) {
       WallLine line = lines[k].second;
+      const bool duplicate = std::any_of(checked.begin(), checked.end(), [&](const WallLine& o) {
+        return std::abs(o.nl * line.nl + o.nf * line.nf) > kSameLineCos && std::abs(o.c - line.c) < tol;
+      });
+      if (duplicate) continue;
+      checked.push_back(line);
       if (wall_extent(sample, tol, config, line, along, heights)) found = line;
     }
     if (!found) break;

@@ -122,6 +122,9 @@ struct ObstacleConfig {
   float wall_min_height_m = 1.0f;
   /// ... and flat: the points' RMS distance to that plane at most this (a cluster is no wall).
   float wall_max_thickness_m = 0.15f;
+  /// ... and seen across the line of sight over at least this (its ends' separation across the
+  /// mean viewing ray, m): stereo noise smears a pole's depth along its ray into a "wall".
+  float wall_min_view_width_m = 0.3f;
   /// Points within this of a wall's plane are the wall's (wall_planes.h): the strip of a box
   /// standing against it goes with the wall.
   float wall_inlier_m = 0.10f;
