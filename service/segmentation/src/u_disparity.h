@@ -6,7 +6,10 @@
 // f b / forward), so a vertical pole is one column whatever the head's pitch and roll. Cells whose
 // points all hang above head_height_lower_m (signs, branches) with the background farther under
 // them in the image form a layer of their own, so a hanging object never joins the pole or wall it hangs
-// from.
+// from. A hanging cell next to a standing cell of its depth that reaches up to it is the standing
+// object's: in the neighbouring column, or within 12 px when the cell is sparse (the halo that
+// stereo fattening leaves beside a trunk against a far background; a branch is a surface seen
+// whole and stays hanging).
 
 #include <cstdint>
 #include <vector>

@@ -1,9 +1,13 @@
 #pragma once
 // Walls before the U-disparity: vertical planes (lines in the top view of the heading frame) found
-// by RANSAC over a subsample of the obstacle points, kept when their contiguous inliers are at
-// least wall_min_width_m wide and wall_min_height_m tall. Their points become regions of their own,
-// so a bin or a box standing against a wall (one component with it in the U-disparity) stays an
-// object of its own, and a sign sticking out of the wall stays a sign.
+// by RANSAC over a subsample of the obstacle points, each candidate refitted to its inliers and the
+// best distinct lines checked in turn. A line is a wall when its inliers, in 0.2 m slices along it,
+// are a surface: the slices at least wall_min_height_m tall cover at least wall_min_width_m of one
+// contiguous run (a trunk and its long branch in one plane are not), and the run's ends span at
+// least wall_min_view_width_m across the line of sight (a pole's depth smear along its viewing ray
+// is not). Their points become regions of their own, so a bin or a box standing against a wall
+// (one component with it in the U-disparity) stays an object of its own, a sign sticking out of
+// the wall stays a sign, and two walls meeting at a corner stay two walls (region_merge.h).
 
 #include <cstdint>
 #include <vector>
