@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "synthetic_scene.h"
+#include "wall_planes.h"
 
 namespace sov::segmentation {
 namespace {
@@ -238,6 +239,39 @@ TEST(Obstacles, TwoWallsMeetingAtACornerAreTwoWalls) {
   EXPECT_NEAR(objects[0].center[2], 4.5, 0.05);
   EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
   EXPECT_NEAR(objects[1].center[0], 1.5, 0.06);
+}
+
+TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
+  SyntheticScene scene;
+  scene.add_side_wall(1.6f, 1.5f, 4.5f, 0.0f, 2.2f);
+  scene.add({-0.6f, -0.2f, 0.0f, 1.2f, 3.0f});  // a box, no wall
+  const FrameContext ctx = scene.context();
+  const ObstacleConfig config;
+  const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config, SceneVolume{});
+  const WallPoints walls = extract_walls(ctx, selected, config);
+  ASSERT_EQ(walls.count, 1);
+  ASSERT_EQ(walls.ends.size(), 1u);
+  // The ends lie on the wall, 1 m above the ground, at its near and far visible ends.
+  for (const Eigen::Vector3f& e : {walls.ends[0].first, walls.ends[0].second}) {
+    EXPECT_NEAR(e.x(), 1.6, 0.05);
+    EXPECT_NEAR(e.y(), SyntheticScene::kCameraHeightM - 1.0, 1e-3);
+  }
+  EXPECT_NEAR(std::min(walls.ends[0].first.z(), walls.ends[0].second.z()), 1.5, 0.25);
+  EXPECT_NEAR(std::max(walls.ends[0].first.z(), walls.ends[0].second.z()), 4.5, 0.25);
+  // As the next frame's prior it finds the same wall; a prior where no wall stands finds none.
+  const WallPoints again = extract_walls(ctx, selected, config, walls.ends);
+  EXPECT_EQ(again.count, 1);
+  const auto on_wall = [](const WallPoints& w) {
+    return std::count(w.point_wall.begin(), w.point_wall.end(), 0);
+  };
+  EXPECT_NEAR(static_cast<double>(on_wall(again)), static_cast<double>(on_wall(walls)),
+              0.02 * on_wall(walls));
+  SyntheticScene box_only;
+  box_only.add({-0.6f, -0.2f, 0.0f, 1.2f, 3.0f});
+  const FrameContext box_ctx = box_only.context();
+  const auto box_selected = select_obstacle_points(box_ctx, config, SceneVolume{});
+  const WallPoints none = extract_walls(box_ctx, box_selected, config, walls.ends);
+  EXPECT_EQ(none.count, 0);
 }
 
 TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {

@@ -110,11 +110,15 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   out.point_object.assign(n, 0);
   if (n == 0 || !(ctx.geometry.f_px > 0) || !(ctx.geometry.baseline_m > 0)) {
     (void)tracker_.assign({}, ctx.T_curr_prev, ids);
+    previous_walls_.clear();
     return out;
   }
   const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config_, voi_);
   // Walls first; the rest through the U-disparity; the walls' points as regions of their own.
-  const WallPoints walls = extract_walls(ctx, selected, config_);
+  const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
+  for (WallEnds& e : previous_walls_) e = {T * e.first, T * e.second};
+  const WallPoints walls = extract_walls(ctx, selected, config_, previous_walls_);
+  previous_walls_ = walls.ends;
   const auto t_walls = std::chrono::steady_clock::now();
   std::vector<std::uint8_t> rest = selected;
   for (std::size_t i = 0; i < n; ++i) rest[i] = walls.point_wall[i] < 0 ? rest[i] : 0;
@@ -144,6 +148,13 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   for (std::size_t r = 0; r < members.size(); ++r) {
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
     scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
+    // Mostly a wall plane's points: a wall, though what joined it (the strip of a bin before it,
+    // a superpixel's points) makes the points' best-fit plane too thick for object_from_points.
+    const auto on_plane = std::count_if(members[r].begin(), members[r].end(), [&](int i) {
+      return walls.point_wall[static_cast<std::size_t>(i)] >= 0;
+    });
+    if (2 * static_cast<std::size_t>(on_plane) >= members[r].size())
+      o.object_class = scene::ObjectClass::kWall;
     if (o.head_height && fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
                              config_.head_height_min_fill)
       continue;

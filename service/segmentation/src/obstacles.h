@@ -13,6 +13,7 @@
 #include "sov/scene/scene_frame.h"
 #include "sov/segmentation/segmentation_config.h"
 #include "u_disparity.h"
+#include "wall_planes.h"
 
 namespace sov::segmentation {
 
@@ -33,6 +34,7 @@ class ObstacleSegmenter {
   ObjectTracker tracker_;
   bool print_timing_ = false;  ///< SOV_OBSTACLES_TIMING set: the part's time a frame on stderr
   std::vector<float> scratch_;
+  std::vector<WallEnds> previous_walls_;  ///< last frame's walls, its camera frame
 };
 
 /// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every

@@ -119,7 +119,7 @@ bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleC
 }  // namespace
 
 WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                         const ObstacleConfig& config) {
+                         const ObstacleConfig& config, const std::vector<WallEnds>& prior) {
   const auto& pts = *ctx.points;
   WallPoints out;
   out.point_wall.assign(pts.size(), -1);
@@ -153,6 +153,15 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       refit(sample, tol, line);
       lines.emplace_back(count_inliers(sample, tol, line), line);
     }
+    for (const WallEnds& e : prior) {
+      const float al = right.dot(e.first), af = forward.dot(e.first);
+      const float dl = right.dot(e.second) - al, df = forward.dot(e.second) - af, len = std::hypot(dl, df);
+      if (len < kMinPairDistanceM) continue;
+      WallLine line{df / len, -dl / len, 0, 0, 0};
+      line.c = line.nl * al + line.nf * af;
+      refit(sample, tol, line);
+      lines.emplace_back(count_inliers(sample, tol, line), line);
+    }
     // The best supported distinct lines in turn: the first that is a wall (the plane of a sign or
     // of a box's face may have more points than a dark wall; refitted, many candidates settle on
     // it: one check for all of them).
@@ -178,6 +187,14 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
   }
   out.count = static_cast<int>(walls.size());
   if (walls.empty()) return out;
+  const Eigen::Vector3f up = ctx.ground->up.cast<float>();
+  const float lift = 1.0f - static_cast<float>(ctx.ground->d);  // 1 m above the ground
+  for (const WallLine& w : walls) {
+    const auto at = [&](float t) {
+      return (w.c * w.nl - t * w.nf) * right + (w.c * w.nf + t * w.nl) * forward + lift * up;
+    };
+    out.ends.emplace_back(at(w.t0), at(w.t1));
+  }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
     const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);

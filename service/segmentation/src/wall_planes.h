@@ -10,6 +10,7 @@
 // the wall stays a sign, and two walls meeting at a corner stay two walls (region_merge.h).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "context.h"
@@ -17,13 +18,19 @@
 
 namespace sov::segmentation {
 
+/// Two points of a wall's line (camera frame, 1 m above the ground, at the ends of its extent).
+using WallEnds = std::pair<Eigen::Vector3f, Eigen::Vector3f>;
+
 struct WallPoints {
   std::vector<int> point_wall;  ///< per point: wall 0..count-1, -1 none
   int count = 0;
+  std::vector<WallEnds> ends;  ///< per wall
 };
 
-/// Needs the ground (the heading frame); without it no walls.
+/// Needs the ground (the heading frame); without it no walls. `prior`: the walls of the previous
+/// frame moved into this camera frame, tried as candidate lines beside the random ones (a wall
+/// found once is not lost to a frame whose random pairs all fell on a sign's plate).
 WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                         const ObstacleConfig& config);
+                         const ObstacleConfig& config, const std::vector<WallEnds>& prior = {});
 
 }  // namespace sov::segmentation
