@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "synthetic_scene.h"
+#include "wall_planes.h"
 
 namespace sov::segmentation {
 namespace {
@@ -193,6 +194,84 @@ TEST(Obstacles, ABoxAgainstAWallAlongThePathIsAnObjectOfItsOwn) {
   EXPECT_NEAR(objects[0].center[0], 0.5 * (1.0 + 1.6 - ObstacleConfig{}.wall_inlier_m), 0.03);
   EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
   EXPECT_NEAR(objects[1].center[0], 1.6, 0.06);
+}
+
+TEST(Obstacles, ATrunkWithALongBranchInOnePlaneIsNoWall) {
+  // The points of a trunk and its branch lie on one vertical plane 2.3 m wide and 2.2 m tall, but
+  // only the trunk's slice of it is tall: no surface to follow, a tree and a head-height branch.
+  SyntheticScene scene;
+  scene.add({1.0f, 1.3f, 0.0f, 2.2f, 3.0f});   // the trunk
+  scene.add({-1.0f, 1.0f, 1.4f, 1.6f, 3.0f});  // the branch reaching over the path
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  for (const auto& o : objects) EXPECT_EQ(o.object_class, scene::ObjectClass::kObstacle);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[0], 0.0, 0.06);
+  EXPECT_FALSE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 1.15, 0.06);
+}
+
+TEST(Obstacles, APolesDepthSmearedAlongItsRayIsNoWall) {
+  // Stereo noise spreads a pole's points along its viewing ray, 3.2-5.2 m: in the top view a line
+  // 2 m long with points from the ground to 2 m all along it, but seen end-on.
+  SyntheticScene scene;
+  for (float z = 3.2f; z <= 5.2f; z += 0.05f) scene.add({-0.15f * z / 4.0f, -0.1f * z / 4.0f, 0.0f, 2.0f, z});
+  const auto objects = objects_of(scene);
+  ASSERT_FALSE(objects.empty());
+  for (const auto& o : objects) EXPECT_EQ(o.object_class, scene::ObjectClass::kObstacle);
+  ObstacleConfig end_on;
+  end_on.wall_min_view_width_m = 0;
+  const auto walls = objects_of(scene, end_on);
+  EXPECT_TRUE(std::any_of(walls.begin(), walls.end(),
+                          [](const auto& o) { return o.object_class == scene::ObjectClass::kWall; }));
+}
+
+TEST(Obstacles, TwoWallsMeetingAtACornerAreTwoWalls) {
+  // The wall beside the path and the wall across it ahead touch at the corner: two surfaces.
+  SyntheticScene scene;
+  scene.add_side_wall(1.5f, 1.5f, 4.5f, 0.0f, 2.2f);
+  scene.add({-1.0f, 1.5f, 0.0f, 2.2f, 4.5f});
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[0].center[2], 4.5, 0.05);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[1].center[0], 1.5, 0.06);
+}
+
+TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
+  SyntheticScene scene;
+  scene.add_side_wall(1.6f, 1.5f, 4.5f, 0.0f, 2.2f);
+  scene.add({-0.6f, -0.2f, 0.0f, 1.2f, 3.0f});  // a box, no wall
+  const FrameContext ctx = scene.context();
+  const ObstacleConfig config;
+  const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config, SceneVolume{});
+  const WallPoints walls = extract_walls(ctx, selected, config);
+  ASSERT_EQ(walls.count, 1);
+  ASSERT_EQ(walls.ends.size(), 1u);
+  // The ends lie on the wall, 1 m above the ground, at its near and far visible ends.
+  for (const Eigen::Vector3f& e : {walls.ends[0].first, walls.ends[0].second}) {
+    EXPECT_NEAR(e.x(), 1.6, 0.05);
+    EXPECT_NEAR(e.y(), SyntheticScene::kCameraHeightM - 1.0, 1e-3);
+  }
+  EXPECT_NEAR(std::min(walls.ends[0].first.z(), walls.ends[0].second.z()), 1.5, 0.25);
+  EXPECT_NEAR(std::max(walls.ends[0].first.z(), walls.ends[0].second.z()), 4.5, 0.25);
+  // As the next frame's prior it finds the same wall; a prior where no wall stands finds none.
+  const WallPoints again = extract_walls(ctx, selected, config, walls.ends);
+  EXPECT_EQ(again.count, 1);
+  const auto on_wall = [](const WallPoints& w) {
+    return std::count(w.point_wall.begin(), w.point_wall.end(), 0);
+  };
+  EXPECT_NEAR(static_cast<double>(on_wall(again)), static_cast<double>(on_wall(walls)),
+              0.02 * on_wall(walls));
+  SyntheticScene box_only;
+  box_only.add({-0.6f, -0.2f, 0.0f, 1.2f, 3.0f});
+  const FrameContext box_ctx = box_only.context();
+  const auto box_selected = select_obstacle_points(box_ctx, config, SceneVolume{});
+  const WallPoints none = extract_walls(box_ctx, box_selected, config, walls.ends);
+  EXPECT_EQ(none.count, 0);
 }
 
 TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {

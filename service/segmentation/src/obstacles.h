@@ -13,6 +13,7 @@
 #include "sov/scene/scene_frame.h"
 #include "sov/segmentation/segmentation_config.h"
 #include "u_disparity.h"
+#include "wall_planes.h"
 
 namespace sov::segmentation {
 
@@ -33,11 +34,19 @@ class ObstacleSegmenter {
   ObjectTracker tracker_;
   bool print_timing_ = false;  ///< SOV_OBSTACLES_TIMING set: the part's time a frame on stderr
   std::vector<float> scratch_;
+  std::vector<WallEnds> previous_walls_;  ///< last frame's walls, its camera frame
 };
 
 /// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every
 /// selected point on it takes that region. No-op without superpixels.
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
                              int region_count, std::vector<int>& point_region);
+
+/// Drops the hanging regions (before they merge) that fill less than head_height_min_fill of their
+/// image box: the sparse halo of stereo fattening beside a trunk or a pole, hanging in the air,
+/// would otherwise join the branch it reaches (the region's box then covers the halo, and the
+/// branch is lost with it).
+void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& config,
+                                 UDisparityRegions& regions, std::vector<float>& scratch);
 
 }  // namespace sov::segmentation

@@ -6,7 +6,10 @@
 // f b / forward), so a vertical pole is one column whatever the head's pitch and roll. Cells whose
 // points all hang above head_height_lower_m (signs, branches) with the background farther under
 // them in the image form a layer of their own, so a hanging object never joins the pole or wall it hangs
-// from.
+// from. A hanging cell next to a standing cell of its depth that reaches up to it is the standing
+// object's: in the neighbouring column, or within 12 px when the cell is sparse (the halo that
+// stereo fattening leaves beside a trunk against a far background; a branch is a surface seen
+// whole and stays hanging).
 
 #include <cstdint>
 #include <vector>
@@ -36,13 +39,14 @@ class UDisparity {
 
  private:
   std::vector<int> cell_;  ///< per point: cell index, -1 none
-  /// Is a standing cell of about the same column and depth (disparity row) as (row, col) as high
-  /// as min_top_m (its highest point above the ground)?
+  /// Is a standing cell of about the same depth (disparity row) as (row, col), at most col_reach
+  /// columns from it, as high as min_top_m (its highest point above the ground)?
   bool supported(int row, int col, float min_top_m, int r0, double bin_px, double fb, int rows, int cols,
-                 const int* standing) const;
+                 int col_reach, const int* standing) const;
 
-  std::vector<int> lowest_;  ///< per cell: its lowest point, -1 none
-  std::vector<float> top_;   ///< per cell: its highest point's height, -1 none
+  std::vector<int> lowest_;       ///< per cell: its lowest point, -1 none
+  std::vector<float> top_;        ///< per cell: its highest point's height, -1 none
+  std::vector<int> v_lo_, v_hi_;  ///< per cell: its points' highest and lowest image row
   cv::Mat count_, standing_, occupied_, labels_;
 };
 
