@@ -14,9 +14,7 @@ belt_output::Clock::time_point replay_time(TimestampNs t) {
 
 BeltLogOutput::BeltLogOutput(std::filesystem::path file, belt_output::EncoderConfig encoder,
                              belt_output::BeltLinkConfig link)
-    : file_(std::move(file)),
-      encoder_(encoder),
-      link_(std::make_unique<belt_output::NullTransport>(), link) {
+    : file_(std::move(file)), encoder_(encoder), link_(std::make_unique<belt_output::NullTransport>(), link) {
   link_.set_sent_observer([this](const belt_output::SentFrame& f) {
     file_.stream() << belt_output::belt_log_line(f) << '\n';
     if (!file_.stream()) write_failed_ = true;

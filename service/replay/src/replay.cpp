@@ -14,8 +14,7 @@ Result<ReplaySummary> run_replay(const ReplayOptions& options, const FrameObserv
   if (!reader) return reader.error();
 
   ReplayOutputs outputs({options.scene_log, options.disparity_dir, options.fused_depth_dir,
-                         options.trajectory, options.labels_dir, options.belt_log,
-                         options.audio_wav});
+                         options.trajectory, options.labels_dir, options.belt_log, options.audio_wav});
   std::unique_ptr<LiveBelt> belt;
   if (options.belt_spec) {
     auto b = LiveBelt::open(*options.belt_spec);
