@@ -1,13 +1,11 @@
 #include "sov/belt_link/status.h"
 
+#include "sov/common/counter_text.h"
+
 namespace sov::belt_link {
 
 std::string format_counters(const TransportCounters& c) {
-  struct Field {
-    const char* name;
-    std::uint64_t TransportCounters::*value;
-  };
-  static constexpr Field kFields[] = {
+  static constexpr CounterField<TransportCounters> kFields[] = {
       {"frames_sent", &TransportCounters::frames_sent},
       {"bytes_sent", &TransportCounters::bytes_sent},
       {"send_timeouts", &TransportCounters::send_timeouts},
@@ -21,14 +19,7 @@ std::string format_counters(const TransportCounters& c) {
       {"open_failures", &TransportCounters::open_failures},
       {"link_losses", &TransportCounters::link_losses},
   };
-  std::string out;
-  for (const Field& f : kFields) {
-    if (!out.empty()) out += ' ';
-    out += f.name;
-    out += '=';
-    out += std::to_string(c.*f.value);
-  }
-  return out;
+  return format_counter_fields(c, kFields);
 }
 
 std::string format_status(const Transport& t) {

@@ -1,15 +1,13 @@
 #include "sov/belt_output/link_status.h"
 
+#include "sov/common/counter_text.h"
+
 #include <cstdio>
 
 namespace sov::belt_output {
 
 std::string format_counters(const BeltLinkCounters& c) {
-  struct Field {
-    const char* name;
-    std::uint64_t BeltLinkCounters::*value;
-  };
-  static constexpr Field kFields[] = {
+  static constexpr CounterField<BeltLinkCounters> kFields[] = {
       {"scenes_submitted", &BeltLinkCounters::scenes_submitted},
       {"scenes_sent", &BeltLinkCounters::scenes_sent},
       {"scenes_replaced", &BeltLinkCounters::scenes_replaced},
@@ -27,14 +25,7 @@ std::string format_counters(const BeltLinkCounters& c) {
       {"rx_unexpected", &BeltLinkCounters::rx_unexpected},
       {"link_ups", &BeltLinkCounters::link_ups},
   };
-  std::string out;
-  for (const Field& f : kFields) {
-    if (!out.empty()) out += ' ';
-    out += f.name;
-    out += '=';
-    out += std::to_string(c.*f.value);
-  }
-  return out;
+  return format_counter_fields(c, kFields);
 }
 
 std::string format_link_status(const BeltLink& link, Clock::time_point now) {
