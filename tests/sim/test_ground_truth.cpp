@@ -141,7 +141,8 @@ std::vector<Vector3d> box_corners(const Vector3d& lo, const Vector3d& hi, bool t
 
 TEST(SimGroundTruth, ObjectBoxesMatchPixelsAndGeometry) {
   int compared_with_geometry = 0;
-  for (const char* name : {"boxes_and_poles", "holes_and_dropoffs", "cluttered"}) {
+  for (const char* name :
+       {"boxes_and_poles", "holes_and_dropoffs", "cluttered", "head_height", "stairs_down", "street"}) {
     SimOptions o = test::small_options(name, 11, 1, "unused");
     auto su = make_setup(o);
     ASSERT_TRUE(su);
@@ -190,7 +191,9 @@ TEST(SimGroundTruth, ObjectBoxesMatchPixelsAndGeometry) {
       ++compared_with_geometry;
     }
   }
-  EXPECT_GE(compared_with_geometry, 3);
+  // x86-64 compares 8 objects, aarch64 7 (its renderings differ slightly for the same seed: see
+  // docs/aarch64.md); at least 5 keeps the check from passing on nothing.
+  EXPECT_GE(compared_with_geometry, 5);
 }
 
 TEST(SimGroundTruth, GroundPlaneMatchesPoseAndGroundDepth) {
