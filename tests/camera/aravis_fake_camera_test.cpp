@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <string_view>
 #include <thread>
 
 #include "sov/camera/aravis_source.h"
@@ -159,6 +160,10 @@ class AravisFakeCameraTest : public ::testing::Test {
     o.settings.width = 320;
     o.settings.height = 240;
     o.settings.fps = 15.0;
+    // SOV_ARAVIS_PACKET_SOCKET=0 (the aarch64 test preset: qemu-user has no packet ring) takes the
+    // plain UDP socket.
+    const char* packet_socket = std::getenv("SOV_ARAVIS_PACKET_SOCKET");
+    o.packet_socket = packet_socket == nullptr || std::string_view(packet_socket) != "0";
     return o;
   }
 
@@ -195,6 +200,21 @@ class AravisFakeCameraTest : public ::testing::Test {
   std::string binary_;
   int lock_fd_ = -1;
 };
+
+// The receive path without the packet ring (AravisOptions::packet_socket = false): whole frames too.
+TEST_F(AravisFakeCameraTest, StreamsThroughAPlainUdpSocket) {
+  FakeGvCamera fake(binary_, serial("U"));
+  ASSERT_TRUE(fake.start());
+  AravisOptions o = options_for({fake.device_id()});
+  o.packet_socket = false;
+  AravisSource source(o);
+  ASSERT_TRUE(start_source(source));
+  std::vector<CapturedPair> pairs = capture(source, 5, 20, 500ms);
+  ASSERT_EQ(pairs.size(), 5u);
+  expect_well_formed(pairs);
+  EXPECT_EQ(source.status().state, DeviceState::kStreaming);
+  source.stop();
+}
 
 TEST_F(AravisFakeCameraTest, CapturesStallsAndRecoversWhenTheCameraReturns) {
   FakeGvCamera fake(binary_, serial("R"));

@@ -1,6 +1,12 @@
 // The real seam on nodes that are not a camera: a clear error, never a hang.
+#include <fcntl.h>
+#include <linux/videodev2.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <filesystem>
 
 #include "sov/camera/factory.h"
@@ -28,7 +34,20 @@ TEST(V4l2Device, MissingNodeIsKNotFoundNamingIt) {
   EXPECT_EQ(pair.error().code, ErrorCode::kTimeout);
 }
 
+// Whether this process's ioctl() reaches the kernel with V4L2 requests: qemu-user (the aarch64
+// tests) does not translate them and answers ENOSYS for any node.
+bool v4l2_ioctls_reach_the_kernel() {
+  const int fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+  if (fd < 0) return true;
+  v4l2_capability cap{};
+  const bool enosys = ::ioctl(fd, VIDIOC_QUERYCAP, &cap) != 0 && errno == ENOSYS;
+  ::close(fd);
+  return !enosys;
+}
+
 TEST(V4l2Device, ANodeThatIsNotV4l2SaysSo) {
+  if (!v4l2_ioctls_reach_the_kernel())
+    GTEST_SKIP() << "VIDIOC_QUERYCAP answers ENOSYS here (an emulator that does not translate V4L2 ioctls)";
   auto cam = make_camera_source("v4l2:/dev/null", CameraSettings{});
   ASSERT_TRUE(cam.ok());
   const Status s = (*cam)->start();

@@ -162,6 +162,8 @@ Status AravisCamera::configure(const AravisRequest& request) {
   const guint payload = arv_camera_get_payload(camera, &error);
   if (error != nullptr || payload == 0) return take_error(ErrorCode::kIo, where + "no payload size", error);
 
+  if (!request.packet_socket && arv_camera_is_gv_device(camera))
+    arv_camera_gv_set_stream_options(camera, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
   h_->stream = arv_camera_create_stream(camera, nullptr, nullptr, &error);
   if (h_->stream == nullptr) return take_error(ErrorCode::kIo, where + "cannot create the stream", error);
   for (int i = 0; i < std::max(2, request.buffer_count); ++i) {

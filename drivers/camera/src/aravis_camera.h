@@ -22,6 +22,7 @@ struct AravisRequest {
   int height = 720;
   double fps = 15.0;
   int buffer_count = 8;
+  bool packet_socket = true;  ///< see AravisOptions::packet_socket
 };
 
 /// \brief The settings a camera's owner may change while streaming. Aravis maps each onto the

@@ -32,8 +32,8 @@ Result<std::unique_ptr<AravisRig>> AravisRig::open(const AravisOptions& options,
   if (ids.empty()) ids.emplace_back();  // the first camera found
   std::vector<std::unique_ptr<AravisCamera>> cameras;
   for (const std::string& id : ids) {
-    Result<std::unique_ptr<AravisCamera>> cam = AravisCamera::open(
-        AravisRequest{id, paired ? s.width : 2 * s.width, s.height, s.fps, options.buffer_count});
+    Result<std::unique_ptr<AravisCamera>> cam = AravisCamera::open(AravisRequest{
+        id, paired ? s.width : 2 * s.width, s.height, s.fps, options.buffer_count, options.packet_socket});
     if (!cam) return cam.error();
     cameras.push_back(std::move(*cam));
   }

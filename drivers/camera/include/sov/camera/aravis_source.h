@@ -24,6 +24,10 @@ struct AravisOptions {
   std::vector<std::string> device_ids;
   CameraSettings settings;  ///< width and height of one image, frame rate
   int buffer_count = 8;     ///< stream buffers per camera
+  /// GigE Vision cameras: receive the stream through a packet socket (an AF_PACKET ring, Aravis's
+  /// fast path where the process may open one) or, false, a plain UDP socket. qemu-user does not
+  /// emulate the packet ring (the stream receives nothing), so the emulated aarch64 tests use false.
+  bool packet_socket = true;
   /// A pair is two frames whose mapped timestamps differ by at most this many frame periods.
   double pair_tolerance_periods = 0.25;
   /// A camera not heard at all (no buffer, no stream packet) for this many frame periods is
