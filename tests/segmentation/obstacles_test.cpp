@@ -112,6 +112,22 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, ASignSeenPartlyOverABoxBeforeItIsOneHeadHeightObject) {
+  // Under the sign's left end the box nearer the camera hides what is below it in the image: those
+  // cells cannot tell that they hang, but none of their points is low, so they are the sign's.
+  SyntheticScene scene;
+  scene.add({0.2f, 1.0f, 1.4f, 1.9f, 3.5f});   // the sign over the path
+  scene.add({-0.2f, 0.5f, 0.0f, 1.5f, 2.0f});  // a bin before it, right under its left end
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_FALSE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[2], 2.0, 1e-3);
+  EXPECT_TRUE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 0.6, 0.03);
+  EXPECT_NEAR(objects[1].size[0], 0.8, 0.05);
+}
+
 TEST(Obstacles, ATrunksSideSeenOnlyHighUpStaysWithTheTrunkNotWithItsBranch) {
   // The trunk's side a little farther (another disparity bin) with its lower points missing (as
   // the fused model often leaves them): its cells hang in the air with nothing near under them in

@@ -152,6 +152,7 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   // neighbouring disparity bin is the trunk's).
   const int min_cell = std::max(1, config.min_cell_points);
   std::vector<std::uint8_t> hanging(static_cast<std::size_t>(rows * cols), 0);
+  std::vector<std::uint8_t> held_up(static_cast<std::size_t>(rows * cols), 0);  // by a standing cell
   for (int k = 0; k < rows * cols; ++k) {
     if (count[k] < min_cell || standing[k] != 0) continue;
     const int low = lowest_[static_cast<std::size_t>(k)];
@@ -161,6 +162,7 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     const double fill = kBlockPixels * count[k] / (cpb * (v_hi_[kk] - v_lo_[kk] + 2.0));
     const int reach = fill < config.head_height_min_fill ? std::max(1, kHaloColumnsPx / cpb) : 1;
     hanging[kk] = !supported(k / cols, k % cols, min_top, r0, bin_px, fb, rows, cols, reach, standing);
+    held_up[kk] = hanging[kk] == 0 ? 1 : 0;
   }
   int offset = 0;
   out.region_hanging.clear();
@@ -188,6 +190,19 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     if (k < 0) continue;
     const auto kk = static_cast<std::size_t>(k);
     out.point_region[i] = layer_label[hanging[kk] != 0 ? 1 : 0][kk];
+  }
+  // A region of the standing layer with no point below the head-height edge and no cell held up
+  // by a standing one beside it hangs too: it is there only because something nearer hides what
+  // is under it (a sign's end seen over a bin before it), the rest of a hanging object.
+  if (have_height) {
+    std::vector<std::uint8_t> stands(static_cast<std::size_t>(offset), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int r = out.point_region[i];
+      if (r >= 0 &&
+          (ctx.height[i] < config.head_height_lower_m || held_up[static_cast<std::size_t>(cell_[i])] != 0))
+        stands[static_cast<std::size_t>(r)] = 1;
+    }
+    for (std::size_t r = 0; r < stands.size(); ++r) out.region_hanging[r] = stands[r] == 0 ? 1 : 0;
   }
   return out;
 }

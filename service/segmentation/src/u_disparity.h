@@ -24,9 +24,12 @@ std::vector<std::uint8_t> select_obstacle_points(const FrameContext& ctx, const 
                                                  const SceneVolume& voi);
 
 struct UDisparityRegions {
-  std::vector<int> point_region;             ///< per point: region 0..count-1, -1 none
-  std::vector<std::uint8_t> region_hanging;  ///< per region: 1 when from the hanging layer
-  std::vector<std::uint8_t> region_wall;     ///< per region: 1 for a wall plane (wall_planes.h)
+  std::vector<int> point_region;  ///< per point: region 0..count-1, -1 none
+  /// per region: 1 when from the hanging layer, or from the standing one with no point below
+  /// head_height_lower_m and no cell held up by a standing cell beside it (what is under it is
+  /// hidden by something nearer: the end of a sign seen over a bin before it)
+  std::vector<std::uint8_t> region_hanging;
+  std::vector<std::uint8_t> region_wall;  ///< per region: 1 for a wall plane (wall_planes.h)
   int count = 0;
 };
 
