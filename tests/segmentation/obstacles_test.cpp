@@ -361,6 +361,32 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
 }
 
+TEST(ObjectTracker, AnObjectWhoseClassFlipsKeepsItsIdOnlyByALargeOverlap) {
+  // Two people side by side, merged, fit a plane like a wall for a frame: their points carry no
+  // labels (re-created every frame), but the "wall" is where the obstacle was.
+  ObjectTracker tracker{ObstacleConfig{}};
+  IdAllocator ids;
+  TrackCandidate people;
+  people.points = 3000;
+  people.box = {Eigen::Vector3f(-0.4f, -0.2f, 3.0f), Eigen::Vector3f(0.5f, 1.4f, 3.6f)};
+  const int id = tracker.assign({people}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate as_wall = people;
+  as_wall.wall = true;
+  as_wall.box.hi.x() += 0.2f;
+  EXPECT_EQ(tracker.assign({as_wall}, Eigen::Isometry3d::Identity(), ids).at(0), id);
+  // A wall merely near an obstacle (a bin standing against it) takes nothing from it.
+  ObjectTracker other{ObstacleConfig{}};
+  TrackCandidate bin;
+  bin.points = 800;
+  bin.box = {Eigen::Vector3f(1.2f, 0.6f, 3.0f), Eigen::Vector3f(1.7f, 1.6f, 3.5f)};
+  const int bin_id = other.assign({bin}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate wall;
+  wall.points = 20000;
+  wall.wall = true;
+  wall.box = {Eigen::Vector3f(1.6f, -1.6f, 1.5f), Eigen::Vector3f(1.9f, 1.6f, 5.0f)};
+  EXPECT_NE(other.assign({wall}, Eigen::Isometry3d::Identity(), ids).at(0), bin_id);
+}
+
 TEST(ObjectTracker, AGhostCarryingAPersonsLabelsDoesNotTakeItsIdFromThePerson) {
   // A person crossing: its points are re-created every frame and carry no previous label, the
   // small trail left where it was does. The person, overlapping its track, keeps the id.

@@ -8,6 +8,7 @@ namespace sov::segmentation {
 namespace {
 
 constexpr float kMinTrackIou = 0.1f;
+constexpr float kMinCrossKindIou = 0.3f;
 constexpr float kReachGrowthPerMissedFrame = 0.2f;
 constexpr float kMaxSpeedPerFrame_m = 0.3f;  // 4.5 m/s at 15 fps: faster is a wrong match
 
@@ -111,8 +112,15 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     float best_iou = kMinTrackIou, best_dist = std::numeric_limits<float>::max();
     bool by_overlap = false;
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
-      if (track_used[t] != 0 || tracks_[t].wall != candidates[k].wall) continue;
+      if (track_used[t] != 0) continue;
       const float iou = box_iou_3d(b, tracks_[t].box);
+      // The other kind only by a large overlap: an object whose class flips (two people side by
+      // side, merged, fit a plane like a wall) is still the same object.
+      if (tracks_[t].wall != candidates[k].wall) {
+        if (iou >= kMinCrossKindIou && iou >= best_iou)
+          best_iou = iou, best = static_cast<int>(t), by_overlap = true;
+        continue;
+      }
       if (iou >= best_iou) {
         best_iou = iou;
         best = static_cast<int>(t);

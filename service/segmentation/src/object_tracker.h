@@ -4,7 +4,9 @@
 // id_vote of its points had it and no region with more points carrying it took it this frame;
 // otherwise the id of a previous object of the same kind (wall or not), moved by the camera's
 // motion and its own, whose 3-D box overlaps its box or whose centre is near (people: their dynamic
-// points are re-created every frame and carry no previous label); otherwise a new id.
+// points are re-created every frame and carry no previous label), or of the other kind whose box
+// overlaps it by a 3-D IoU of at least 0.3 (a class that flips for a frame: two people side by side,
+// merged, fit a plane like a wall); otherwise a new id.
 
 #include <vector>
 
