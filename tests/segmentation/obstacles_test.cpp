@@ -165,6 +165,24 @@ TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
   EXPECT_TRUE(all[0].head_height);
 }
 
+TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
+  // What stereo leaves along the horizon: a band 3 cm tall at head height, nothing under it.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.80f, 1.83f, 3.0f});
+  scene.occlude();
+  EXPECT_TRUE(objects_of(scene).empty());
+  ObstacleConfig any_height;
+  any_height.head_height_min_height_m = 0;
+  const auto all = objects_of(scene, any_height);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_TRUE(all[0].head_height);
+  // A branch 10 cm thick is kept.
+  SyntheticScene branch;
+  branch.add({-0.5f, 0.5f, 1.45f, 1.55f, 3.0f});
+  branch.occlude();
+  ASSERT_EQ(objects_of(branch).size(), 1u);
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the

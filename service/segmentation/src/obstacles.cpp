@@ -155,8 +155,9 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     });
     if (2 * static_cast<std::size_t>(on_plane) >= members[r].size())
       o.object_class = scene::ObjectClass::kWall;
-    if (o.head_height && fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
-                             config_.head_height_min_fill)
+    if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
+                              config_.head_height_min_fill ||
+                          o.size[1] < config_.head_height_min_height_m))
       continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

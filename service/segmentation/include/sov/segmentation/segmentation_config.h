@@ -126,6 +126,10 @@ struct ObstacleConfig {
   /// true head-height detections fill a median 0.57 of their box, 90 % over 0.32; the false ones a
   /// median 0.11).
   float head_height_min_fill = 0.2f;
+  /// ... and is at least this tall (its camera-frame y extent): stereo leaves streaks a few rows
+  /// tall along the horizon and the edge of the sky, hanging in the air (on the dev seeds 31 and
+  /// 32, 35 of 197 false head-height detections were under 0.06 m, no true one under 0.09 m).
+  float head_height_min_height_m = 0.06f;
   /// A wall: its best-fit plane within this of vertical, at least this wide and this tall.
   float wall_max_tilt_deg = 20.0f;
   float wall_min_width_m = 1.5f;
