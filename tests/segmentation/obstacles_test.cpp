@@ -112,6 +112,22 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, ASignSeenPartlyOverABoxBeforeItIsOneHeadHeightObject) {
+  // Under the sign's left end the box nearer the camera hides what is below it in the image: those
+  // cells cannot tell that they hang, but none of their points is low, so they are the sign's.
+  SyntheticScene scene;
+  scene.add({0.2f, 1.0f, 1.4f, 1.9f, 3.5f});   // the sign over the path
+  scene.add({-0.2f, 0.5f, 0.0f, 1.5f, 2.0f});  // a bin before it, right under its left end
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_FALSE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].center[2], 2.0, 1e-3);
+  EXPECT_TRUE(objects[1].head_height);
+  EXPECT_NEAR(objects[1].center[0], 0.6, 0.03);
+  EXPECT_NEAR(objects[1].size[0], 0.8, 0.05);
+}
+
 TEST(Obstacles, ATrunksSideSeenOnlyHighUpStaysWithTheTrunkNotWithItsBranch) {
   // The trunk's side a little farther (another disparity bin) with its lower points missing (as
   // the fused model often leaves them): its cells hang in the air with nothing near under them in
@@ -147,6 +163,24 @@ TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
   const auto all = objects_of(scene, any_fill);
   ASSERT_EQ(all.size(), 2u);
   EXPECT_TRUE(all[0].head_height);
+}
+
+TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
+  // What stereo leaves along the horizon: a band 3 cm tall at head height, nothing under it.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.80f, 1.83f, 3.0f});
+  scene.occlude();
+  EXPECT_TRUE(objects_of(scene).empty());
+  ObstacleConfig any_height;
+  any_height.head_height_min_height_m = 0;
+  const auto all = objects_of(scene, any_height);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_TRUE(all[0].head_height);
+  // A branch 10 cm thick is kept.
+  SyntheticScene branch;
+  branch.add({-0.5f, 0.5f, 1.45f, 1.55f, 3.0f});
+  branch.occlude();
+  ASSERT_EQ(objects_of(branch).size(), 1u);
 }
 
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
@@ -343,6 +377,32 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   ASSERT_EQ(ctx.superpixel_of((*ctx.points)[0].pixel), ctx.superpixel_of((*ctx.points)[1].pixel));
   refine_over_superpixels(ctx, selected, 2, point_region);
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
+}
+
+TEST(ObjectTracker, AnObjectWhoseClassFlipsKeepsItsIdOnlyByALargeOverlap) {
+  // Two people side by side, merged, fit a plane like a wall for a frame: their points carry no
+  // labels (re-created every frame), but the "wall" is where the obstacle was.
+  ObjectTracker tracker{ObstacleConfig{}};
+  IdAllocator ids;
+  TrackCandidate people;
+  people.points = 3000;
+  people.box = {Eigen::Vector3f(-0.4f, -0.2f, 3.0f), Eigen::Vector3f(0.5f, 1.4f, 3.6f)};
+  const int id = tracker.assign({people}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate as_wall = people;
+  as_wall.wall = true;
+  as_wall.box.hi.x() += 0.2f;
+  EXPECT_EQ(tracker.assign({as_wall}, Eigen::Isometry3d::Identity(), ids).at(0), id);
+  // A wall merely near an obstacle (a bin standing against it) takes nothing from it.
+  ObjectTracker other{ObstacleConfig{}};
+  TrackCandidate bin;
+  bin.points = 800;
+  bin.box = {Eigen::Vector3f(1.2f, 0.6f, 3.0f), Eigen::Vector3f(1.7f, 1.6f, 3.5f)};
+  const int bin_id = other.assign({bin}, Eigen::Isometry3d::Identity(), ids).at(0);
+  TrackCandidate wall;
+  wall.points = 20000;
+  wall.wall = true;
+  wall.box = {Eigen::Vector3f(1.6f, -1.6f, 1.5f), Eigen::Vector3f(1.9f, 1.6f, 5.0f)};
+  EXPECT_NE(other.assign({wall}, Eigen::Isometry3d::Identity(), ids).at(0), bin_id);
 }
 
 TEST(ObjectTracker, AGhostCarryingAPersonsLabelsDoesNotTakeItsIdFromThePerson) {
