@@ -119,13 +119,12 @@ string(JOIN "" CPACK_DEBIAN_PACKAGE_DESCRIPTION ${CPACK_DEBIAN_PACKAGE_DESCRIPTI
 # systemd (the unit; sysusers and tmpfiles in the postinst). The libraries: dpkg-shlibdeps on a
 # native build. A cross build's arm64 root is an extracted tree without a dpkg database, which
 # dpkg-shlibdeps needs, so there the libraries are named: SOV_DEB_CROSS_LIBRARY_DEPENDS, Debian 12's
-# packages of what the programs link, with their shlibs versions (the native package's shlibdeps
-# finds the same names).
+# packages of what the programs link, with the versions the native package's dpkg-shlibdeps gives
+# (`dpkg-deb -f build/release/sovd_*_amd64.deb Depends`; keep the two equal).
 # scripts/package-check.sh fails either package when a linked library's package is not a dependency.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd (>= 247), libmysofa1, espeak-ng-data")
 set(SOV_DEB_CROSS_LIBRARY_DEPENDS
-    "libc6 (>= 2.36), libgcc-s1, libstdc++6, libopencv-core406 (>= 4.6.0+dfsg), libopencv-imgproc406 (>= 4.6.0+dfsg), libopencv-imgcodecs406 (>= 4.6.0+dfsg), libopencv-calib3d406 (>= 4.6.0+dfsg), libopencv-video406 (>= 4.6.0+dfsg), libusb-1.0-0 (>= 2:1.0.26), libmysofa1 (>= 1.3.1~dfsg0), libespeak-ng1 (>= 1.51+dfsg), libasound2 (>= 1.2.8), libsystemd0 (>= 252), libgpiod2 (>= 1.6.3), libaravis-0.8-0 (>= 0.8.26)"
-    CACHE STRING "Library dependencies of a cross-built package (no dpkg-shlibdeps there)")
+    "libaravis-0.8-0 (>= 0.8.26), libasound2 (>= 1.0.16), libc6 (>= 2.35), libespeak-ng1 (>= 1.51+dfsg), libgcc-s1 (>= 3.0), libglib2.0-0 (>= 2.28.0), libgpiod2 (>= 1.5.1), libmysofa1 (>= 0.6~), libopencv-calib3d406 (>= 4.6.0+dfsg), libopencv-core406 (>= 4.6.0+dfsg), libopencv-features2d406 (>= 4.6.0+dfsg), libopencv-imgcodecs406 (>= 4.6.0+dfsg), libopencv-imgproc406 (>= 4.6.0+dfsg), libopencv-video406 (>= 4.6.0+dfsg), libstdc++6 (>= 11), libsystemd0, libusb-1.0-0 (>= 2:1.0.16)")
 if(CMAKE_CROSSCOMPILING)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", ${SOV_DEB_CROSS_LIBRARY_DEPENDS}")
