@@ -24,18 +24,32 @@ spawning=(SimCli SimRecording SimScenarios SovdReplay SovdReplayBadRecording Sov
           AudioSpatial BeltEndToEnd BeltSimCli BeltSimPty BeltSimWithSerialTransport SerialBeltSimTest
           SovdRun ImuSimCli FieldCheck.CommandJudgesARotatedRigRecording
           StereoCalibrationRefusal.TooFewUsableViewsIsRefusedSayingWhatToAdd)
-exclude=()
+# The suites whose emulated run takes minutes a test (docs/aarch64.md, "Left out"): they solve
+# calibrations over hundreds of simulated board views or walk the fusion over a long recording. They
+# run natively in scripts/test.sh; SOV_AARCH64_ALL=1 runs them here too.
+# The GigE Vision tests against arv-fake-gv-camera need the receiver to keep up with its live 15 fps
+# stream: emulated, on a loaded machine, it loses frames (incomplete), which the source rightly counts
+# as drops and stalls, so the tests' counts fail now and then (all pass on a quiet machine).
+slow=(StereoCalibration StereoCalibrationSeeds CalibImuSim CalibImuSimHolds FusionLongRun
+      AravisFakeCameraTest)
+leave_out=()
+[[ ${SOV_AARCH64_ALL:-0} == 1 ]] || leave_out+=("${slow[@]}")
 targets=()
 if [[ ! -e /proc/sys/fs/binfmt_misc/qemu-aarch64 ]]; then
-  # CTest names: Suite.Test, or Prefix/Suite.Test/Param for parameterised tests.
-  patterns=()
-  for s in "${spawning[@]}"; do
-    if [[ $s == *.* ]]; then patterns+=("${s//./\\.}(/|$)"); else patterns+=("$s\\."); fi
-  done
-  exclude=(-E "(^|/)($(IFS='|'; echo "${patterns[*]}"))")
+  leave_out+=("${spawning[@]}")
   echo "test-aarch64: no binfmt_misc handler for aarch64: leaving out the suites ${spawning[*]}"
   # Nothing runs the programs then: only the test binaries (tests/<name>) are built.
   mapfile -t targets < <(sed -n 's/^build \(tests\/[^/: ]*\): CXX_EXECUTABLE_LINKER.*/\1/p' build/aarch64/build.ninja)
+fi
+exclude=()
+if ((${#leave_out[@]} > 0)); then
+  # CTest names: Suite.Test, or Prefix/Suite.Test/Param for parameterised tests.
+  patterns=()
+  for s in "${leave_out[@]}"; do
+    if [[ $s == *.* ]]; then patterns+=("${s//./\\.}(/|$)"); else patterns+=("$s\\."); fi
+  done
+  exclude=(-E "(^|/)($(IFS='|'; echo "${patterns[*]}"))")
+  echo "test-aarch64: left out: ${leave_out[*]}"
 fi
 cmake --build --preset aarch64 -j "$jobs" ${targets[@]+--target "${targets[@]}"}
 built=$(date +%s)
