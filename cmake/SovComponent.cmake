@@ -51,6 +51,10 @@ function(sov_add_test name)
     SOV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   sov_target_defaults(${name})
+  # The test code itself at -O1 in the optimised build: a quarter less compile time for the test
+  # binaries (close to half of the tree's compile time); the code under test keeps -O3.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  set_property(GLOBAL APPEND PROPERTY SOV_TEST_TARGETS ${name})
   set(props TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     list(APPEND props LABELS "${ARG_LABELS}")

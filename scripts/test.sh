@@ -7,5 +7,7 @@ preset=${1:-release}
 scripts/setup.sh
 jobs=$(nproc)
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset" -j "$jobs"
+targets=()  # the io scope (asan-io) builds its tests and the programs they start, not every tool
+grep -q '^SOV_TEST_SCOPE:STRING=io$' "build/$preset/CMakeCache.txt" && targets=(--target sov-io-tests)
+cmake --build --preset "$preset" -j "$jobs" "${targets[@]}"
 ctest --preset "$preset" -j "$jobs" --no-tests=error

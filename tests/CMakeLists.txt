@@ -40,3 +40,12 @@ sov_add_test_dir(gpio)
 sov_add_test_dir(camera)
 sov_add_test_dir(imu)
 sov_add_test_dir(daemon)
+
+# sov-io-tests (what scripts/test.sh builds for the io scope): its test binaries and the programs of
+# bin/ that they start, not the tools no io test runs (calibration, evaluation, benchmarks, viewer).
+if(SOV_TEST_SCOPE STREQUAL "io")
+  get_property(sov_test_targets GLOBAL PROPERTY SOV_TEST_TARGETS)
+  add_custom_target(sov-io-tests)
+  add_dependencies(sov-io-tests ${sov_test_targets} sovd sov-sim sov-imu-sim sov-belt-sim sov-belt-play
+                   sov-audio-render)
+endif()
