@@ -3,6 +3,7 @@
 #include "free_space.h"
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -26,40 +27,55 @@ class Scene {
     ground_.d = kHeight;
     ground_.complete_frame();
   }
-  Eigen::Vector3f to_camera(double f, double l, double u) const {
-    const Eigen::Vector3d W(f, l, u - kHeight);
-    return Eigen::Vector3f(static_cast<float>(W.dot(x_)), static_cast<float>(W.dot(y_)),
-                           static_cast<float>(W.dot(z_)));
-  }
   /// The front face of a box at forward f, lateral l0..l1, up to top, one point a model pixel
   /// (2 input pixels) apart as the fused set holds them.
-  void box(double f, double l0, double l1, double top, int object = 1) {
+  void box(double f, double l0, double l1, double top, bool ground = false) {
     const double spacing = f * 2 / kF;
     for (double l = l0; l <= l1; l += spacing) {
-      for (double u = 0.02; u <= top; u += spacing) add(f, l, u, object);
+      for (double u = 0.02; u <= top; u += spacing) add(f, l, u, ground);
     }
   }
-  void add(double f, double l, double u, int object) {
+  void add(double f, double l, double u, bool ground = false) {
     fusion::SegmentationPoint p;
     p.p_cam = to_camera(f, l, u);
     points_.push_back(p);
-    object_.push_back(object);
+    ground_flag_.push_back(ground ? 1 : 0);
+  }
+  /// Forgets the points (the next frame's are added anew).
+  void clear() { points_.clear(), ground_flag_.clear(); }
+  /// Moves the camera `s` metres along the heading: the points added from now on are seen from
+  /// there, and the next free_space() passes the step as the frame's motion.
+  void walk(double s) {
+    walked_ += s;
+    step_ = s;
   }
   std::optional<scene::FreeSpace> free_space(const NegativeResult& negatives = {},
-                                             const FreeSpaceConfig& config = {}) {
+                                             const FreeSpaceConfig& config = {},
+                                             BlockerMemory* memory = nullptr) {
     FrameContext ctx;
     ctx.geometry = {kF, 640, 360, 0.15, {1280, 720}};
     ctx.points = &points_;
     ctx.ground = ground_;
     for (const auto& p : points_) ctx.height.push_back(ground_.height(p.p_cam));
-    return find_free_space(ctx, object_, negatives, config, SceneVolume{});
+    ctx.is_ground = ground_flag_;
+    ctx.motion_confidence = 1;
+    // X_curr = X_prev - step along the heading, in camera axes.
+    ctx.T_curr_prev.translation() = -step_ * Eigen::Vector3d(x_.x(), y_.x(), z_.x());
+    step_ = 0;
+    return find_free_space(ctx, negatives, config, SceneVolume{}, memory);
+  }
+  Eigen::Vector3f to_camera(double f, double l, double u) const {
+    const Eigen::Vector3d W(f - walked_, l, u - kHeight);
+    return Eigen::Vector3f(static_cast<float>(W.dot(x_)), static_cast<float>(W.dot(y_)),
+                           static_cast<float>(W.dot(z_)));
   }
 
  private:
   Eigen::Vector3d x_, y_, z_;
   GroundModel ground_;
   std::vector<fusion::SegmentationPoint> points_;
-  std::vector<int> object_;
+  std::vector<std::uint8_t> ground_flag_;
+  double walked_ = 0, step_ = 0;
 };
 
 TEST(FreeSpace, NothingAroundIsStraightAheadFullDepthAndWidth) {
@@ -84,10 +100,66 @@ TEST(FreeSpace, BoxOnThePathTurnsTheCorridorJustPastIt) {
   EXPECT_GE(fs->width_m, FreeSpaceConfig{}.min_width_m);
 }
 
-TEST(FreeSpace, PointsOfNoObstacleDoNotBlock) {
+TEST(FreeSpace, GroundPointsDoNotBlock) {
   Scene s;
-  s.box(2.0, -0.3, 0.3, 1.0, /*object=*/0);
+  s.box(2.0, -0.3, 0.3, 1.0, /*ground=*/true);
   const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+}
+
+TEST(FreeSpace, AThinBranchAcrossThePathBlocks) {
+  // Not ground, 1.3-1.4 m up across the path 3 m ahead: whether or not the obstacle step made
+  // an object of it, the wearer walks into it.
+  Scene s;
+  const double spacing = 3.0 * 2 / kF;
+  for (double l = -0.6; l <= 0.6; l += spacing) {
+    for (double u = 1.3; u <= 1.4; u += spacing) s.add(3.0, l, u);
+  }
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_NE(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
+}
+
+TEST(FreeSpace, ABoxThatLeftTheViewStillBlocksWhileAhead) {
+  // A box on the path 2.4 m ahead, then 1.2 m nearer: below the image's bottom edge (the camera
+  // 1.6 m up, pitched 12 deg, sees the ground from about 2 m), so no point of it is seen.
+  Scene s;
+  BlockerMemory memory;
+  s.box(2.4, -0.3, 0.3, 0.6);
+  const auto seen = s.free_space({}, {}, &memory);
+  ASSERT_TRUE(seen);
+  EXPECT_NE(seen->azimuth_deg, 0);
+  s.clear();
+  s.walk(1.2);
+  const auto remembered = s.free_space({}, {}, &memory);
+  ASSERT_TRUE(remembered);
+  EXPECT_NE(remembered->azimuth_deg, 0);
+  // Without the memory the corridor runs straight through it.
+  Scene fresh;
+  fresh.walk(1.2);
+  const auto forgotten = fresh.free_space();
+  ASSERT_TRUE(forgotten);
+  EXPECT_EQ(forgotten->azimuth_deg, 0);
+  // Passed by: more than keep_behind_m behind the foot point it is forgotten.
+  s.walk(1.2 + FreeSpaceConfig{}.keep_behind_m + 0.1);
+  const auto passed = s.free_space({}, {}, &memory);
+  ASSERT_TRUE(passed);
+  EXPECT_EQ(passed->azimuth_deg, 0);
+}
+
+TEST(FreeSpace, ABoxStillInViewButNoLongerSeenIsForgotten) {
+  // The memory holds what the image cannot show: a remembered point that projects into the
+  // image and is not among this frame's points is gone (it moved, or it was noise).
+  Scene s;
+  BlockerMemory memory;
+  s.box(3.5, -0.3, 0.3, 1.0);
+  ASSERT_TRUE(s.free_space({}, {}, &memory));
+  s.clear();
+  s.walk(0.1);
+  const auto fs = s.free_space({}, {}, &memory);
   ASSERT_TRUE(fs);
   EXPECT_EQ(fs->azimuth_deg, 0);
   EXPECT_EQ(fs->depth_m, 5.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace sov::segmentation {
@@ -85,20 +86,58 @@ double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_
   return std::max(depth, 0.0);
 }
 
-std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,
-                                                const NegativeResult& negatives,
-                                                const FreeSpaceConfig& config, const SceneVolume& voi) {
+void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& config,
+                           std::vector<Eigen::Vector3f>& points, std::vector<float>& weight,
+                           const std::vector<std::uint8_t>& dynamic) {
+  // This frame's static points, age 0 (a moving person is not where the motion would put them).
+  std::vector<Eigen::Vector3f> kept;
+  std::vector<float> kept_weight;
+  std::vector<int> kept_age;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i < dynamic.size() && dynamic[i] != 0) continue;
+    kept.push_back(points[i]);
+    kept_weight.push_back(weight[i]);
+    kept_age.push_back(0);
+  }
+  if (ctx.ground && ctx.motion_confidence > 0 && config.memory_frames > 0) {
+    const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
+    const Eigen::Vector3f fwd = ctx.ground->forward.cast<float>();
+    const pipeline::RectifiedGeometry& g = ctx.geometry;
+    const auto f = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
+    const auto w = static_cast<float>(g.size.width), h = static_cast<float>(g.size.height);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const Eigen::Vector3f X = T * points_[i];
+      if (age_[i] >= config.memory_frames || fwd.dot(X) <= -config.keep_behind_m) continue;
+      if (X.z() > 0.1f) {
+        const float u = f * X.x() / X.z() + cx, v = f * X.y() / X.z() + cy;
+        if (u >= 0 && v >= 0 && u < w && v < h) continue;  // in view: this frame's points say what is there
+      }
+      points.push_back(X);
+      weight.push_back(weight_[i]);
+      kept.push_back(X);
+      kept_weight.push_back(weight_[i]);
+      kept_age.push_back(age_[i] + 1);
+    }
+  }
+  points_ = std::move(kept);
+  weight_ = std::move(kept_weight);
+  age_ = std::move(kept_age);
+}
+
+std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi,
+                                                BlockerMemory* memory) {
   if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return std::nullopt;
-  if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   // Without a plane the camera frame stands in for the heading frame (level, 1.6 m up).
   const GroundModel ground = ctx.ground.value_or(GroundModel{});
   std::vector<Eigen::Vector3f> points;
   std::vector<float> weight;
+  std::vector<std::uint8_t> dynamic;
   if (ctx.points != nullptr) {
     const auto& pts = *ctx.points;
     const double px_m = config.model_pixel_px / std::max(ctx.geometry.f_px, 1.0);
-    for (std::size_t i = 0; i < pts.size() && i < point_object.size(); ++i) {
-      if (point_object[i] == 0) continue;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i < ctx.is_ground.size() && ctx.is_ground[i] != 0) continue;
       if (ctx.ground && i < ctx.height.size() &&
           (ctx.height[i] < config.min_blocker_height_m || ctx.height[i] > voi.up_m)) {
         continue;
@@ -106,8 +145,11 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
       const double side = pts[i].p_cam.z() * px_m;
       points.push_back(pts[i].p_cam);
       weight.push_back(static_cast<float>(side * side));
+      dynamic.push_back(pts[i].dynamic ? 1 : 0);
     }
   }
+  if (memory != nullptr) memory->update(ctx, config, points, weight, dynamic);
+  if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   const std::vector<PolarBlocker> blockers = polar_blockers(points, weight, {}, ground, config, voi);
   std::vector<Eigen::Vector3f> hole_points = negatives.blockers;
   hole_points.insert(hole_points.end(), negatives.tentative_blockers.begin(),

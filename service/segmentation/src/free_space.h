@@ -13,7 +13,15 @@
 // neighbours) rejects sparse stereo outliers at every range. A cell that blocks stands for its
 // points furthest round either way, so an obstacle keeps its angular extent. A confirmed negative
 // obstacle's crossing points always block.
+//
+// The obstacle points are every point of the segmentation set that is not ground and stands
+// between min_blocker_height_m and the VOI's top, whether or not the obstacle step made an object
+// of it: the area threshold is the free space's own outlier test, and a thin branch or sign the
+// obstacle step drops as sparse still stops the wearer. Obstacle points that leave the image (a
+// box passing under its bottom edge or beside it as the wearer nears it) are remembered, moved by
+// the camera's motion (BlockerMemory), while they are ahead of the foot point.
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -46,9 +54,29 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
 double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_deg, double width_m,
                       double max_depth_m, double behind_m = 0);
 
-/// `point_object` is ObstacleResult::point_object (per point, 0 none).
-std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,
-                                                const NegativeResult& negatives,
-                                                const FreeSpaceConfig& config, const SceneVolume& voi);
+/// \brief The obstacle points of the last frames that are out of the image now, with their
+/// weights, in the current camera frame.
+class BlockerMemory {
+ public:
+  /// Moves the remembered points into this frame (ctx.T_curr_prev) and keeps those that project
+  /// outside the image, lie less than keep_behind_m behind the foot point and were last seen at
+  /// most memory_frames ago; appends them to `points`/`weight` (this frame's obstacle points),
+  /// then remembers the result without the points flagged `dynamic` (a moving person is not
+  /// where the camera's motion would put them). Without a plane or a known motion it forgets
+  /// what it held.
+  void update(const FrameContext& ctx, const FreeSpaceConfig& config, std::vector<Eigen::Vector3f>& points,
+              std::vector<float>& weight, const std::vector<std::uint8_t>& dynamic);
+
+ private:
+  std::vector<Eigen::Vector3f> points_;
+  std::vector<float> weight_;
+  std::vector<int> age_;  ///< frames since the point was last in the image
+};
+
+/// The best free direction of the frame; `memory` (may be null) carries obstacle points out of
+/// view from frame to frame.
+std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi,
+                                                BlockerMemory* memory = nullptr);
 
 }  // namespace sov::segmentation

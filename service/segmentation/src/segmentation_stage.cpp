@@ -60,6 +60,7 @@ struct SegmentationStage::Impl {
   GroundTracker ground;
   NegativeDetector negatives;
   ObstacleSegmenter obstacles;
+  BlockerMemory blocker_memory;
   IdAllocator ids;
   std::vector<fusion::SegmentationPoint> cold_points;
   cv::Mat previous_labels;
@@ -133,7 +134,7 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
   NegativeResult neg = m.negatives.process(ctx, m.ids);
   ObstacleResult obs = m.obstacles.process(ctx, m.ids);
-  out.free_space = find_free_space(ctx, obs.point_object, neg, m.config.free_space, m.config.voi);
+  out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
 
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
   out.labels = cv::Mat::zeros(geo.size, CV_16UC1);

@@ -176,6 +176,11 @@ struct FreeSpaceConfig {
   /// Input pixels a point of the segmentation set stands for along each axis (the fused model
   /// holds one point per 2x2 block).
   float model_pixel_px = 2.0f;
+  /// Obstacle points out of view are remembered, moved by the camera's motion, for at most this
+  /// many frames (2 s at 15 fps: a box passing under the image's bottom edge 2 m ahead reaches
+  /// the foot point in about that) while less than keep_behind_m behind the foot point.
+  int memory_frames = 30;
+  float keep_behind_m = 0.5f;
 };
 
 struct SegmentationConfig {
