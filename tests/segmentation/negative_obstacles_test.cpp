@@ -74,14 +74,16 @@ struct Rig {
 };
 
 /// Runs the detector over frames walking `step_m` a frame; returns each frame's result.
+/// Frames k with hidden[k] true render no pit (a frame of poor disparity over the hole).
 std::vector<NegativeResult> run(const std::vector<Pit>& pits, int frames, double step_m,
-                                const NegativeConfig& config = {}) {
+                                const NegativeConfig& config = {}, const std::vector<bool>& hidden = {}) {
   const Rig rig;
   NegativeDetector detector(config, SceneVolume{});
   IdAllocator ids;
   std::vector<NegativeResult> out;
   for (int k = 0; k < frames; ++k) {
-    const cv::Mat disp = rig.render(pits, k * step_m);
+    const bool hide = k < static_cast<int>(hidden.size()) && hidden[k];
+    const cv::Mat disp = rig.render(hide ? std::vector<Pit>{} : pits, k * step_m);
     FrameContext ctx;
     ctx.geometry = rig.geometry;
     ctx.disparity = &disp;
@@ -239,6 +241,18 @@ TEST(NegativeObstacles, UnconfirmedHoleIsATentativeBlockerOnly) {
   EXPECT_TRUE(frames[2].tentative_blockers.empty());
 }
 
+TEST(NegativeObstacles, AHoleSeenInEveryThirdFrameIsConfirmedOnItsThirdSighting) {
+  // A far hole whose far wall only just reaches below_m under the plane flickers in and out of
+  // the candidates; gaps of max_confirm_gap_frames (2) still confirm it, a longer one does not.
+  const std::vector<bool> hidden{false, true, true, false, true, true, false};
+  const std::vector<NegativeResult> frames = run({{3.0, 3.6, -0.3, 0.3, 0.8}}, 7, 0.0, {}, hidden);
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE(frames[k].objects.empty()) << "frame " << k;
+  EXPECT_EQ(frames[6].objects.size(), 1u);
+  const std::vector<bool> longer{false, true, true, true, false, true, true, true, false};
+  for (const NegativeResult& r : run({{3.0, 3.6, -0.3, 0.3, 0.8}}, 9, 0.0, {}, longer))
+    EXPECT_TRUE(r.objects.empty());
+}
+
 TEST(NegativeObstacles, WalkingOverAHoleIsUnderFootAndNotAfter) {
   // A hole 0.6 m long walked over at 0.15 m a frame: seen ahead, then under the image, under the
   // foot point from frame 20 (3.0 / 0.15) to 24 (3.6 / 0.15), behind after.
@@ -281,13 +295,17 @@ std::vector<std::size_t> reported_counts(const std::vector<std::vector<Pit>>& fr
 }
 
 TEST(NegativeObstacles, OutliersThatDoNotComeBackAreNeverReported) {
-  // A patch under the ground at a new place every frame, >= 0.6 m from those of the two frames
-  // before (stereo outliers).
+  // A patch under the ground at a new place every frame, >= 0.6 m from those of the
+  // max_confirm_gap_frames + 1 (3) frames before (stereo outliers).
+  ASSERT_EQ(NegativeConfig{}.max_confirm_gap_frames, 2);
   const Rig rig;
+  const Pit places[4] = {{2.0, 2.6, -1.4, -0.8, 0.8},
+                         {2.0, 2.6, -0.2, 0.4, 0.8},
+                         {2.0, 2.6, 1.0, 1.6, 0.8},
+                         {3.4, 4.0, -0.8, -0.2, 0.8}};
   std::vector<std::vector<Pit>> frames;
   for (int k = 0; k < 8; ++k) {
-    const double l = -1.4 + 1.2 * (k % 3);
-    frames.push_back({{2.0, 2.6, l, l + 0.6, 0.8}});
+    frames.push_back({places[k % 4]});
     const cv::Mat disp = rig.render(frames.back(), 0);
     EXPECT_EQ(find_negative_candidates(disp, rig.geometry, rig.ground(), {}, {}).size(), 1u) << "frame " << k;
   }

@@ -66,8 +66,10 @@ struct NegativeConfig {
   int confirm_frames = 3;
   /// ... with gaps of at most this many frames between them: a hole seen at the edge of the image
   /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
-  /// not come back at the same place.
-  int max_confirm_gap_frames = 1;
+  /// not come back at the same place. A 0.6 m hole 4-4.5 m ahead shows its far wall down to only
+  /// about 0.23 m under the plane (the line of sight over its near rim), and was a candidate in 7
+  /// of 12 frames with gaps of up to two on development seed 31.
+  int max_confirm_gap_frames = 2;
   /// Frames a reported negative obstacle may go unseen before it is dropped. Meanwhile it is
   /// still reported where the camera's motion moved it.
   int max_missed_frames = 3;
