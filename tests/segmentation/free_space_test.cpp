@@ -93,11 +93,29 @@ TEST(FreeSpace, BoxOnThePathTurnsTheCorridorJustPastIt) {
   const auto fs = s.free_space();
   ASSERT_TRUE(fs);
   EXPECT_EQ(fs->depth_m, 5.0);
-  // The box's corner (2 m ahead, 0.3 m aside) must be half a corridor off its axis:
-  // 2 sin(a) - 0.3 cos(a) >= 0.45 from a = 22 deg. The box is symmetric: left wins the tie.
+  // The box's corner (2 m ahead, 0.3 m aside) must be half a corridor and the clearance off its
+  // axis: 2 sin(a) - 0.3 cos(a) >= 0.45 + 0.05 from a = 23 deg (22 deg without the clearance).
+  // The box is symmetric: left wins the tie.
   EXPECT_LT(fs->azimuth_deg, 0);
-  EXPECT_NEAR(std::abs(fs->azimuth_deg), 22, 1.01);
+  EXPECT_NEAR(std::abs(fs->azimuth_deg), 23, 0.01);
   EXPECT_GE(fs->width_m, FreeSpaceConfig{}.min_width_m);
+  FreeSpaceConfig no_clearance;
+  no_clearance.clearance_m = 0;
+  const auto grazing = s.free_space({}, no_clearance);
+  ASSERT_TRUE(grazing);
+  EXPECT_NEAR(std::abs(grazing->azimuth_deg), 22, 0.01);
+}
+
+TEST(FreeSpace, AGapOnlyJustWideEnoughIsTakenWithoutTheClearance) {
+  // Two boxes 2 m ahead with a 0.95 m gap centred on the path: the 0.9 m corridor passes, one
+  // with the clearance on both sides (1.0 m) does not; the gap is still the way.
+  Scene s;
+  s.box(2.0, -2.0, -0.475, 1.0);
+  s.box(2.0, 0.475, 2.0, 1.0);
+  const auto fs = s.free_space();
+  ASSERT_TRUE(fs);
+  EXPECT_EQ(fs->azimuth_deg, 0);
+  EXPECT_EQ(fs->depth_m, 5.0);
 }
 
 TEST(FreeSpace, GroundPointsDoNotBlock) {

@@ -156,8 +156,9 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
                      negatives.tentative_blockers.end());
   const std::vector<PolarBlocker> holes = polar_blockers({}, {}, hole_points, ground, config, voi);
   const double margin = std::max(0.0f, config.negative_margin_m);
-  auto depth_of = [&](double azimuth_deg, double width_m) {
-    return std::min(corridor_depth(blockers, azimuth_deg, width_m, voi.forward_m),
+  // `clearance` widens the corridor against the obstacles only: the holes have their margin.
+  auto depth_of = [&](double azimuth_deg, double width_m, double clearance = 0) {
+    return std::min(corridor_depth(blockers, azimuth_deg, width_m + 2 * clearance, voi.forward_m),
                     corridor_depth(holes, azimuth_deg, width_m + 2 * margin, voi.forward_m, margin));
   };
 
@@ -173,8 +174,22 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
     deepest = std::max(deepest, depth.back());
   }
   if (!(deepest > 0)) return std::nullopt;
-  std::size_t best = 0;
-  while (depth[best] < deepest - config.depth_tolerance_m) ++best;
+  // Among those, the first whose corridor is as deep with clearance_m more room from the
+  // obstacles on either side: the best direction grazes the obstacle it turns round, and the
+  // edge of its points is centimetres off; where none keeps the clearance (a gap only just wide
+  // enough), the first one without it.
+  std::size_t best = depth.size();
+  for (std::size_t k = 0; k < depth.size() && config.clearance_m > 0; ++k) {
+    if (depth[k] >= deepest - config.depth_tolerance_m &&
+        depth_of(azimuth[k], config.min_width_m, config.clearance_m) >= deepest - config.depth_tolerance_m) {
+      best = k;
+      break;
+    }
+  }
+  if (best == depth.size()) {
+    best = 0;
+    while (depth[best] < deepest - config.depth_tolerance_m) ++best;
+  }
 
   scene::FreeSpace out{azimuth[best], depth[best], config.min_width_m};
   for (double w = config.min_width_m + 0.05; w <= config.max_width_m + 1e-6; w += 0.05) {

@@ -157,8 +157,12 @@ struct FreeSpaceConfig {
   float max_azimuth_deg = 40.0f;
   float azimuth_step_deg = 1.0f;
   float max_width_m = 5.0f;
-  /// Among corridors at most this shallower than the deepest, the one nearest the heading wins.
+  /// Among corridors at most this shallower than the deepest, the one nearest the heading wins ...
   float depth_tolerance_m = 0.25f;
+  /// ... of those that stay as deep with this much more room on either side, when any does (the
+  /// edge of an obstacle's points is some centimetres off its surface: 1 deg, 7.5 cm at 4.3 m,
+  /// sent a corridor into the tip of a branch on development seed 31).
+  float clearance_m = 0.05f;
   /// A blocker is anything this high above the ground or more (up to the VOI's top).
   float min_blocker_height_m = 0.15f;
   /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
