@@ -38,6 +38,7 @@ class Scene {
   void add(double f, double l, double u, bool ground = false) {
     fusion::SegmentationPoint p;
     p.p_cam = to_camera(f, l, u);
+    p.confidence = confidence_;
     points_.push_back(p);
     ground_flag_.push_back(ground ? 1 : 0);
   }
@@ -76,6 +77,9 @@ class Scene {
   std::vector<fusion::SegmentationPoint> points_;
   std::vector<std::uint8_t> ground_flag_;
   double walked_ = 0, step_ = 0;
+
+ public:
+  float confidence_ = 5;  ///< of the points added (frames tracked by the fusion)
 };
 
 TEST(FreeSpace, NothingAroundIsStraightAheadFullDepthAndWidth) {
@@ -166,6 +170,23 @@ TEST(FreeSpace, ABoxThatLeftTheViewStillBlocksWhileAhead) {
   const auto passed = s.free_space({}, {}, &memory);
   ASSERT_TRUE(passed);
   EXPECT_EQ(passed->azimuth_deg, 0);
+}
+
+TEST(FreeSpace, PointsOfOneFrameOnlyAreNotRemembered) {
+  // The cold start's points (one frame's disparity, confidence 1) block while seen but are not
+  // carried out of view: a mismatch there is not confirmed by any other frame.
+  Scene s;
+  BlockerMemory memory;
+  s.confidence_ = 1;
+  s.box(2.4, -0.3, 0.3, 0.6);
+  const auto seen = s.free_space({}, {}, &memory);
+  ASSERT_TRUE(seen);
+  EXPECT_NE(seen->azimuth_deg, 0);
+  s.clear();
+  s.walk(1.2);
+  const auto after = s.free_space({}, {}, &memory);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->azimuth_deg, 0);
 }
 
 TEST(FreeSpace, ABoxStillInViewButNoLongerSeenIsForgotten) {

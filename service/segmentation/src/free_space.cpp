@@ -88,13 +88,13 @@ double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_
 
 void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& config,
                            std::vector<Eigen::Vector3f>& points, std::vector<float>& weight,
-                           const std::vector<std::uint8_t>& dynamic) {
-  // This frame's static points, age 0 (a moving person is not where the motion would put them).
+                           const std::vector<std::uint8_t>& remember) {
+  // This frame's points to remember, age 0.
   std::vector<Eigen::Vector3f> kept;
   std::vector<float> kept_weight;
   std::vector<int> kept_age;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (i < dynamic.size() && dynamic[i] != 0) continue;
+    if (i >= remember.size() || remember[i] == 0) continue;
     kept.push_back(points[i]);
     kept_weight.push_back(weight[i]);
     kept_age.push_back(0);
@@ -132,7 +132,7 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
   const GroundModel ground = ctx.ground.value_or(GroundModel{});
   std::vector<Eigen::Vector3f> points;
   std::vector<float> weight;
-  std::vector<std::uint8_t> dynamic;
+  std::vector<std::uint8_t> remember;
   if (ctx.points != nullptr) {
     const auto& pts = *ctx.points;
     const double px_m = config.model_pixel_px / std::max(ctx.geometry.f_px, 1.0);
@@ -145,10 +145,12 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
       const double side = pts[i].p_cam.z() * px_m;
       points.push_back(pts[i].p_cam);
       weight.push_back(static_cast<float>(side * side));
-      dynamic.push_back(pts[i].dynamic ? 1 : 0);
+      // A moving person is not where the camera's motion would put them; a point of one frame's
+      // disparity (the cold start's) may be a mismatch that the next frames would not confirm.
+      remember.push_back(!pts[i].dynamic && pts[i].confidence >= config.memory_min_confidence ? 1 : 0);
     }
   }
-  if (memory != nullptr) memory->update(ctx, config, points, weight, dynamic);
+  if (memory != nullptr) memory->update(ctx, config, points, weight, remember);
   if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   const std::vector<PolarBlocker> blockers = polar_blockers(points, weight, {}, ground, config, voi);
   std::vector<Eigen::Vector3f> hole_points = negatives.blockers;

@@ -61,11 +61,10 @@ class BlockerMemory {
   /// Moves the remembered points into this frame (ctx.T_curr_prev) and keeps those that project
   /// outside the image, lie less than keep_behind_m behind the foot point and were last seen at
   /// most memory_frames ago; appends them to `points`/`weight` (this frame's obstacle points),
-  /// then remembers the result without the points flagged `dynamic` (a moving person is not
-  /// where the camera's motion would put them). Without a plane or a known motion it forgets
-  /// what it held.
+  /// then remembers the kept ones and this frame's points flagged in `remember`. Without a plane
+  /// or a known motion it forgets what it held.
   void update(const FrameContext& ctx, const FreeSpaceConfig& config, std::vector<Eigen::Vector3f>& points,
-              std::vector<float>& weight, const std::vector<std::uint8_t>& dynamic);
+              std::vector<float>& weight, const std::vector<std::uint8_t>& remember);
 
  private:
   std::vector<Eigen::Vector3f> points_;
