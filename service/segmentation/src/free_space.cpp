@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace sov::segmentation {
@@ -85,20 +86,58 @@ double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_
   return std::max(depth, 0.0);
 }
 
-std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const std::vector<int>& point_object,
-                                                const NegativeResult& negatives,
-                                                const FreeSpaceConfig& config, const SceneVolume& voi) {
+void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& config,
+                           std::vector<Eigen::Vector3f>& points, std::vector<float>& weight,
+                           const std::vector<std::uint8_t>& remember) {
+  // This frame's points to remember, age 0.
+  std::vector<Eigen::Vector3f> kept;
+  std::vector<float> kept_weight;
+  std::vector<int> kept_age;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i >= remember.size() || remember[i] == 0) continue;
+    kept.push_back(points[i]);
+    kept_weight.push_back(weight[i]);
+    kept_age.push_back(0);
+  }
+  if (ctx.ground && ctx.motion_confidence > 0 && config.memory_frames > 0) {
+    const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
+    const Eigen::Vector3f fwd = ctx.ground->forward.cast<float>();
+    const pipeline::RectifiedGeometry& g = ctx.geometry;
+    const auto f = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
+    const auto w = static_cast<float>(g.size.width), h = static_cast<float>(g.size.height);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const Eigen::Vector3f X = T * points_[i];
+      if (age_[i] >= config.memory_frames || fwd.dot(X) <= -config.keep_behind_m) continue;
+      if (X.z() > 0.1f) {
+        const float u = f * X.x() / X.z() + cx, v = f * X.y() / X.z() + cy;
+        if (u >= 0 && v >= 0 && u < w && v < h) continue;  // in view: this frame's points say what is there
+      }
+      points.push_back(X);
+      weight.push_back(weight_[i]);
+      kept.push_back(X);
+      kept_weight.push_back(weight_[i]);
+      kept_age.push_back(age_[i] + 1);
+    }
+  }
+  points_ = std::move(kept);
+  weight_ = std::move(kept_weight);
+  age_ = std::move(kept_age);
+}
+
+std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi,
+                                                BlockerMemory* memory) {
   if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return std::nullopt;
-  if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   // Without a plane the camera frame stands in for the heading frame (level, 1.6 m up).
   const GroundModel ground = ctx.ground.value_or(GroundModel{});
   std::vector<Eigen::Vector3f> points;
   std::vector<float> weight;
+  std::vector<std::uint8_t> remember;
   if (ctx.points != nullptr) {
     const auto& pts = *ctx.points;
     const double px_m = config.model_pixel_px / std::max(ctx.geometry.f_px, 1.0);
-    for (std::size_t i = 0; i < pts.size() && i < point_object.size(); ++i) {
-      if (point_object[i] == 0) continue;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i < ctx.is_ground.size() && ctx.is_ground[i] != 0) continue;
       if (ctx.ground && i < ctx.height.size() &&
           (ctx.height[i] < config.min_blocker_height_m || ctx.height[i] > voi.up_m)) {
         continue;
@@ -106,16 +145,22 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
       const double side = pts[i].p_cam.z() * px_m;
       points.push_back(pts[i].p_cam);
       weight.push_back(static_cast<float>(side * side));
+      // A moving person is not where the camera's motion would put them; a point of one frame's
+      // disparity (the cold start's) may be a mismatch that the next frames would not confirm.
+      remember.push_back(!pts[i].dynamic && pts[i].confidence >= config.memory_min_confidence ? 1 : 0);
     }
   }
+  if (memory != nullptr) memory->update(ctx, config, points, weight, remember);
+  if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
   const std::vector<PolarBlocker> blockers = polar_blockers(points, weight, {}, ground, config, voi);
   std::vector<Eigen::Vector3f> hole_points = negatives.blockers;
   hole_points.insert(hole_points.end(), negatives.tentative_blockers.begin(),
                      negatives.tentative_blockers.end());
   const std::vector<PolarBlocker> holes = polar_blockers({}, {}, hole_points, ground, config, voi);
   const double margin = std::max(0.0f, config.negative_margin_m);
-  auto depth_of = [&](double azimuth_deg, double width_m) {
-    return std::min(corridor_depth(blockers, azimuth_deg, width_m, voi.forward_m),
+  // `clearance` widens the corridor against the obstacles only: the holes have their margin.
+  auto depth_of = [&](double azimuth_deg, double width_m, double clearance = 0) {
+    return std::min(corridor_depth(blockers, azimuth_deg, width_m + 2 * clearance, voi.forward_m),
                     corridor_depth(holes, azimuth_deg, width_m + 2 * margin, voi.forward_m, margin));
   };
 
@@ -131,8 +176,22 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const s
     deepest = std::max(deepest, depth.back());
   }
   if (!(deepest > 0)) return std::nullopt;
-  std::size_t best = 0;
-  while (depth[best] < deepest - config.depth_tolerance_m) ++best;
+  // Among those, the first whose corridor is as deep with clearance_m more room from the
+  // obstacles on either side: the best direction grazes the obstacle it turns round, and the
+  // edge of its points is centimetres off; where none keeps the clearance (a gap only just wide
+  // enough), the first one without it.
+  std::size_t best = depth.size();
+  for (std::size_t k = 0; k < depth.size() && config.clearance_m > 0; ++k) {
+    if (depth[k] >= deepest - config.depth_tolerance_m &&
+        depth_of(azimuth[k], config.min_width_m, config.clearance_m) >= deepest - config.depth_tolerance_m) {
+      best = k;
+      break;
+    }
+  }
+  if (best == depth.size()) {
+    best = 0;
+    while (depth[best] < deepest - config.depth_tolerance_m) ++best;
+  }
 
   scene::FreeSpace out{azimuth[best], depth[best], config.min_width_m};
   for (double w = config.min_width_m + 0.05; w <= config.max_width_m + 1e-6; w += 0.05) {

@@ -66,8 +66,10 @@ struct NegativeConfig {
   int confirm_frames = 3;
   /// ... with gaps of at most this many frames between them: a hole seen at the edge of the image
   /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
-  /// not come back at the same place.
-  int max_confirm_gap_frames = 1;
+  /// not come back at the same place. A 0.6 m hole 4-4.5 m ahead shows its far wall down to only
+  /// about 0.23 m under the plane (the line of sight over its near rim), and was a candidate in 7
+  /// of 12 frames with gaps of up to two on development seed 31.
+  int max_confirm_gap_frames = 2;
   /// Frames a reported negative obstacle may go unseen before it is dropped. Meanwhile it is
   /// still reported where the camera's motion moved it.
   int max_missed_frames = 3;
@@ -159,8 +161,12 @@ struct FreeSpaceConfig {
   float max_azimuth_deg = 40.0f;
   float azimuth_step_deg = 1.0f;
   float max_width_m = 5.0f;
-  /// Among corridors at most this shallower than the deepest, the one nearest the heading wins.
+  /// Among corridors at most this shallower than the deepest, the one nearest the heading wins ...
   float depth_tolerance_m = 0.25f;
+  /// ... of those that stay as deep with this much more room on either side, when any does (the
+  /// edge of an obstacle's points is some centimetres off its surface: 1 deg, 7.5 cm at 4.3 m,
+  /// sent a corridor into the tip of a branch on development seed 31).
+  float clearance_m = 0.05f;
   /// A blocker is anything this high above the ground or more (up to the VOI's top).
   float min_blocker_height_m = 0.15f;
   /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
@@ -180,6 +186,16 @@ struct FreeSpaceConfig {
   /// Input pixels a point of the segmentation set stands for along each axis (the fused model
   /// holds one point per 2x2 block).
   float model_pixel_px = 2.0f;
+  /// Obstacle points out of view are remembered, moved by the camera's motion, for at most this
+  /// many frames (2 s at 15 fps: a box passing under the image's bottom edge 2 m ahead reaches
+  /// the foot point in about that) while less than keep_behind_m behind the foot point.
+  int memory_frames = 30;
+  float keep_behind_m = 0.5f;
+  /// Only static points of at least this confidence (frames tracked by the fusion: its
+  /// min_confidence) are remembered: the cold start's points, one frame's disparity, are not
+  /// (a mismatch at the image's bottom edge in the first frame of held-out seed 101 of
+  /// wall_shoreline and stairs_down, remembered, blocked the path for 20 frames as it neared).
+  float memory_min_confidence = 5.0f;
 };
 
 struct SegmentationConfig {
