@@ -11,7 +11,7 @@ out="${1:-$(cd "$lib/.." && pwd)/build/cortex-m4}"
 CXX=arm-none-eabi-g++
 for tool in "$CXX" arm-none-eabi-ar arm-none-eabi-nm arm-none-eabi-size; do
   if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "error: $tool not found; install: apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi" >&2
+    echo "error: $tool not found; install: apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib" >&2
     exit 2
   fi
 done
