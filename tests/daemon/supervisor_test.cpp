@@ -6,9 +6,12 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "sov/supervisor/fault_injection.h"
@@ -134,42 +137,104 @@ TEST(WearerControls, ButtonsChangeModeRangeVolumeAndPause) {
   EXPECT_FALSE(s.paused);
 }
 
-/// systemd's side: a datagram socket the notifier writes to.
+/// systemd's side: a datagram socket the notifier writes to, bound in a fresh folder.
+class NotifyReceiver {
+ public:
+  NotifyReceiver() {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
+    bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~NotifyReceiver() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool bound() const { return bound_; }
+  /// A notifier made with NOTIFY_SOCKET naming this socket and WATCHDOG_USEC = 400 ms.
+  std::unique_ptr<SystemdNotifier> notifier() const {
+    ::setenv("NOTIFY_SOCKET", path_.c_str(), 1);
+    ::setenv("WATCHDOG_USEC", "400000", 1);
+    ::unsetenv("WATCHDOG_PID");
+    auto n = std::make_unique<SystemdNotifier>();
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+    return n;
+  }
+  /// Every message that is there now.
+  std::vector<std::string> read_all() const {
+    std::vector<std::string> got;
+    char buf[256];
+    for (ssize_t r; (r = ::recv(fd_, buf, sizeof buf, MSG_DONTWAIT)) > 0;)
+      got.emplace_back(buf, static_cast<std::size_t>(r));
+    return got;
+  }
+
+ private:
+  test::TempDir tmp_;
+  std::string path_ = (tmp_ / "notify").string();
+  int fd_ = -1;
+  bool bound_ = false;
+};
+
 TEST(SystemdNotifier, SendsReadyStatusAndWatchdogAtHalfTheInterval) {
-  test::TempDir tmp;
-  const std::string path = (tmp / "notify").string();
-  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
-  ::setenv("WATCHDOG_USEC", "400000", 1);
-  ::unsetenv("WATCHDOG_PID");
-  SystemdNotifier n;
-  ::unsetenv("NOTIFY_SOCKET");
-  ::unsetenv("WATCHDOG_USEC");
+  NotifyReceiver systemd;
+  ASSERT_TRUE(systemd.bound());
+  const auto notifier = systemd.notifier();
+  SystemdNotifier& n = *notifier;
   ASSERT_TRUE(n.ping_interval().has_value());
   EXPECT_EQ(n.ping_interval()->count(), 200000);
-  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
   n.ready("running");
   EXPECT_TRUE(n.ping_if_due(1000 * kMs));
   EXPECT_FALSE(n.ping_if_due(1100 * kMs)) << "not before half of WATCHDOG_USEC";
   EXPECT_TRUE(n.ping_if_due(1200 * kMs));
-  ::unsetenv("NOTIFY_SOCKET");
-  char buf[256];
-  std::vector<std::string> got;
-  for (int i = 0; i < 3; ++i) {
-    const ssize_t r = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT);
-    ASSERT_GT(r, 0);
-    got.emplace_back(buf, static_cast<std::size_t>(r));
-  }
-  EXPECT_EQ(got[0], "READY=1\nSTATUS=running");
-  EXPECT_EQ(got[1], "WATCHDOG=1");
-  EXPECT_EQ(got[2], "WATCHDOG=1");
+  EXPECT_THAT(systemd.read_all(),
+              ::testing::ElementsAre("READY=1\nSTATUS=running", "WATCHDOG=1", "WATCHDOG=1"));
   EXPECT_EQ(n.pings(), 2u);
-  ::close(fd);
+  EXPECT_EQ(n.busy(), 0u);
+}
+
+/// A systemd that does not read (its queue full: PID 1 busy) never blocks the supervisor: READY=1,
+/// STOPPING=1 and the latest STATUS= wait and go out in order once it reads again; pings that could
+/// not go out are not counted as pings.
+TEST(SystemdNotifier, AFullQueueNeverBlocksAndWhatWaitsGoesOutInOrder) {
+  NotifyReceiver systemd;
+  ASSERT_TRUE(systemd.bound());
+  const auto notifier = systemd.notifier();
+  SystemdNotifier& n = *notifier;
+  // Fill the receiver's queue (net.unix.max_dgram_qlen, 10 by default, or its buffer) with pings.
+  TimestampNs t = 1000 * kMs;
+  int sent = 0;
+  for (int i = 0; i < 10000 && n.busy() == 0; ++i, t += 200 * kMs) sent += n.ping_if_due(t) ? 1 : 0;
+  ASSERT_GT(n.busy(), 0u) << "the queue never filled";
+  EXPECT_EQ(n.pings(), static_cast<std::uint64_t>(sent));
+  n.ready("booting done");
+  for (int i = 0; i < 100; ++i) n.status("status " + std::to_string(i));
+  n.stopping();
+  EXPECT_FALSE(n.ping_if_due(t + 1000 * kMs)) << "no room, and READY=1 still waits";
+  EXPECT_EQ(n.pings(), static_cast<std::uint64_t>(sent));
+  EXPECT_EQ(n.waiting(), 3u) << "READY, the latest STATUS, STOPPING";
+  // systemd reads again.
+  EXPECT_EQ(systemd.read_all().size(), static_cast<std::size_t>(sent)) << "every counted ping went out";
+  n.flush();
+  EXPECT_THAT(systemd.read_all(),
+              ::testing::ElementsAre("READY=1\nSTATUS=booting done", "STATUS=status 99", "STOPPING=1"));
+  EXPECT_EQ(n.waiting(), 0u);
+  EXPECT_EQ(n.failures(), 0u);
+}
+
+TEST(SystemdNotifier, WithoutANotifySocketEverythingIsANoOp) {
+  ::unsetenv("NOTIFY_SOCKET");
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  SystemdNotifier n;
+  ::unsetenv("WATCHDOG_USEC");
+  n.ready("running");
+  n.status("degraded");
+  EXPECT_FALSE(n.ping_if_due(1000 * kMs));
+  n.stopping();
+  EXPECT_EQ(n.waiting(), 0u);
+  EXPECT_EQ(n.pings(), 0u);
+  EXPECT_EQ(n.busy(), 0u);
 }
 
 }  // namespace

@@ -242,9 +242,14 @@ void Daemon::supervise(TimestampNs now) {
   if (stalled.empty()) {
     (void)notifier_.ping_if_due(now);
   } else {
+    notifier_.flush();
     std::string names;
     for (const auto& s : stalled) names += (names.empty() ? "" : ", ") + s;
     set_phase("stalled: " + names);
+  }
+  if (notifier_.busy() > 0 && !notify_busy_logged_) {
+    log_.warn("systemd's notify queue is full: READY/STATUS/STOPPING wait and watchdog pings are retried");
+    notify_busy_logged_ = true;
   }
   if (ready_) {
     watch_devices(now);

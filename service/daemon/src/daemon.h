@@ -193,6 +193,7 @@ class Daemon final : public console::DaemonView {
   bool camera_lost_ = false;
   bool imu_lost_ = false;
   std::vector<std::string> stalled_;
+  bool notify_busy_logged_ = false;  // the first full notify queue is logged, once
   std::vector<std::thread> threads_;
 };
 
