@@ -14,9 +14,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -35,7 +40,22 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-/// systemd's end of sd_notify: a datagram socket; every message with the time it arrived.
+std::size_t count_lines(const std::filesystem::path& file) {
+  const std::string text = test::read_text(file);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+/// Waits (at most `timeout_s`) until `file` has `lines` lines; the daemon flushes each scene line.
+bool wait_for_lines(const std::filesystem::path& file, std::size_t lines, int timeout_s) {
+  for (int i = 0; i < timeout_s * 10; ++i) {
+    if (count_lines(file) >= lines) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+/// systemd's end of sd_notify: a datagram socket that a thread reads as it fills, as PID 1 does;
+/// every message with the time it arrived.
 class NotifyListener {
  public:
   struct Message {
@@ -49,35 +69,40 @@ class NotifyListener {
     addr.sun_family = AF_UNIX;
     std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
     bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    if (bound_) reader_ = std::thread([this] { read_loop(); });
   }
   ~NotifyListener() {
+    stop_ = true;
+    if (reader_.joinable()) reader_.join();
     if (fd_ >= 0) ::close(fd_);
   }
   bool bound() const { return bound_; }
   const std::string& path() const { return path_; }
 
-  /// Collects messages until `pred` holds for one of them or `timeout_s` passes; true if it held.
+  /// Waits until `pred` holds for a message that arrived since the last wait, or `timeout_s` passes;
+  /// true if it held.
   template <typename Pred>
   bool wait_for(Pred pred, double timeout_s) {
     const auto until =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    std::unique_lock lock(mutex_);
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
-      if (left <= 0) return false;
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-      char buf[4096];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) continue;
-      messages_.push_back({Clock::now(), std::string(buf, static_cast<std::size_t>(n))});
-      if (pred(messages_.back())) return true;
+      for (; checked_ < messages_.size(); ++checked_) {
+        if (pred(messages_[checked_])) {
+          ++checked_;
+          return true;
+        }
+      }
+      if (arrived_.wait_until(lock, until) == std::cv_status::timeout && checked_ == messages_.size())
+        return false;
     }
   }
-  /// Collects for `seconds`.
+  /// Lets `seconds` pass (the messages keep arriving meanwhile and afterwards).
   void collect(double seconds) {
     (void)wait_for([](const Message&) { return false; }, seconds);
   }
   std::vector<Clock::time_point> pings_between(Clock::time_point a, Clock::time_point b) const {
+    std::lock_guard lock(mutex_);
     std::vector<Clock::time_point> out;
     for (const auto& m : messages_) {
       if (m.text.find("WATCHDOG=1") != std::string::npos && m.at >= a && m.at < b) out.push_back(m.at);
@@ -85,6 +110,7 @@ class NotifyListener {
     return out;
   }
   bool saw(const std::string& text) const {
+    std::lock_guard lock(mutex_);
     for (const auto& m : messages_) {
       if (m.text.find(text) != std::string::npos) return true;
     }
@@ -92,10 +118,30 @@ class NotifyListener {
   }
 
  private:
+  void read_loop() {
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      char buf[4096];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) continue;
+      {
+        std::lock_guard lock(mutex_);
+        messages_.push_back({Clock::now(), std::string(buf, static_cast<std::size_t>(n))});
+      }
+      arrived_.notify_all();
+    }
+  }
+
   std::string path_;
   int fd_ = -1;
   bool bound_ = false;
+  mutable std::mutex mutex_;
+  std::condition_variable arrived_;
   std::vector<Message> messages_;
+  std::size_t checked_ = 0;  // messages wait_for has looked at
+  std::atomic<bool> stop_{false};
+  std::thread reader_;
 };
 
 /// `sovd run` as a child process with its own environment; stderr goes to a file.
@@ -140,23 +186,30 @@ class SovdProcess {
     if (::waitpid(pid_, &st, WNOHANG) == pid_) {
       reaped_ = true;
       exit_code_ = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      how_ = WIFEXITED(st) ? "exited with " + std::to_string(WEXITSTATUS(st))
+                           : "killed by signal " + std::to_string(WTERMSIG(st));
     }
     return !reaped_;
   }
-  /// SIGTERM, then waits (at most 20 s) for the exit code.
+  /// SIGTERM, then waits (at most 20 s) for the exit code (-1: killed by a signal or still running,
+  /// `how()` says which).
   int terminate() {
     if (!reaped_) {
       ::kill(pid_, SIGTERM);
       for (int i = 0; i < 400 && running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (!reaped_) how_ = "still running 20 s after SIGTERM";
     }
     return exit_code_;
   }
+  /// How the process ended, for failure messages.
+  const std::string& how() const { return how_; }
 
  private:
   pid_t pid_ = -1;
   bool started_ = false;
   bool reaped_ = false;
   int exit_code_ = -1;
+  std::string how_ = "running";
 };
 
 class SovdRun : public ::testing::Test {
@@ -190,9 +243,14 @@ class SovdRun : public ::testing::Test {
                                "sink = \"null\"\n[gpio]\nchip = \"\"\n[console]\n" +
                                console +
                                "\n"
-                               "[supervision]\nstage_stall_ms = 500\ndevice_wait_ms = 10000\n");
+                               "[supervision]\nstage_stall_ms = " +
+                               std::to_string(stage_stall_ms_) + "\ndevice_wait_ms = 10000\n");
     return file;
   }
+
+  /// The pipeline's stall limit in the configuration: 500 ms, times the run's slowdown (an emulated
+  /// run's frames take hundreds of ms) except where a test is about stalls.
+  int stage_stall_ms_ = 500 * test::time_scale();
 
   std::vector<std::string> notify_env(const NotifyListener& l, int watchdog_usec) const {
     return {"NOTIFY_SOCKET=" + l.path(), "WATCHDOG_USEC=" + std::to_string(watchdog_usec)};
@@ -232,7 +290,7 @@ TEST_F(SovdRun, SendsReadyThenWatchdogPingsAtHalfTheWatchdogInterval) {
   EXPECT_LE(pings.size(), 10u);
   for (std::size_t i = 1; i < pings.size(); ++i)
     EXPECT_LT(seconds_between(pings[i - 1], pings[i]), 1.0) << "never a full WATCHDOG_USEC between two pings";
-  EXPECT_EQ(sovd.terminate(), 0);
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how();
   const std::string err = test::read_text(tmp_ / "stderr.txt");
   report_ready_time(err);
   EXPECT_NE(err.find("watchdog ping every 500 ms"), std::string::npos) << err;
@@ -247,6 +305,7 @@ TEST_F(SovdRun, AnInjectedStallStopsThePingsWithinOneWatchdogPeriod) {
   constexpr double kWatchdogS = 2.0;
   auto env = notify_env(notify, 2'000'000);
   env.push_back("SOV_DEBUG_INJECT_STALL=pipeline@2");
+  stage_stall_ms_ = 500;  // found within a quarter of the watchdog period, however slow the run
   SovdProcess sovd({"--config", write_config().string()}, env, tmp_ / "stderr.txt");
   ASSERT_TRUE(sovd.started());
   ASSERT_TRUE(notify.wait_for(is_ready, 60.0)) << test::read_text(tmp_ / "stderr.txt");
@@ -261,7 +320,7 @@ TEST_F(SovdRun, AnInjectedStallStopsThePingsWithinOneWatchdogPeriod) {
       << "no ping later than one watchdog period after the stall";
   EXPECT_TRUE(notify.saw("STATUS=stalled: pipeline"));
   EXPECT_TRUE(sovd.running()) << "the daemon does not exit by itself: systemd's watchdog restarts it";
-  EXPECT_EQ(sovd.terminate(), 0);
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how();
   const std::string err = test::read_text(tmp_ / "stderr.txt");
   EXPECT_NE(err.find("thread pipeline stalled"), std::string::npos) << err;
 }
@@ -313,6 +372,10 @@ TEST_F(SovdRun, AnInjectedOverrunShowsDegradedInTheSceneLogAndTheConsoleAndThePi
   ASSERT_TRUE(notify.wait_for(is_ready, 60.0)) << test::read_text(tmp_ / "stderr.txt");
   const auto ready = Clock::now();
   notify.collect(3.0);
+  // Six more scenes (a slow machine or an emulated run takes longer than 3 s for them).
+  const std::size_t at_ready = count_lines(tmp_ / "scene.jsonl");
+  EXPECT_TRUE(wait_for_lines(tmp_ / "scene.jsonl", at_ready + 6, 120))
+      << test::read_text(tmp_ / "stderr.txt");
   EXPECT_GE(notify.pings_between(ready, Clock::now()).size(), 2u) << "an overrun degrades, it does not stall";
   // The console's stages: the pipeline line ends in "degraded" with its overruns counted.
   const std::string stages = term.command("stages", "outputs");
@@ -320,7 +383,7 @@ TEST_F(SovdRun, AnInjectedOverrunShowsDegradedInTheSceneLogAndTheConsoleAndThePi
   ASSERT_NE(at, std::string::npos) << stages;
   const std::string pipeline_line = stages.substr(at + 1, stages.find('\n', at + 1) - at - 1);
   EXPECT_NE(pipeline_line.find("degraded"), std::string::npos) << pipeline_line;
-  EXPECT_EQ(sovd.terminate(), 0);
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how();
   const std::string log = test::read_text(tmp_ / "scene.jsonl");
   std::vector<std::string> lines;
   std::istringstream in(log);
@@ -345,7 +408,7 @@ TEST_F(SovdRun, ABadConfigurationIsNamedWithItsLineAndTheDaemonStartsOnTheDefaul
   EXPECT_TRUE(sovd.running()) << "a bad file is never a silent stop";
   EXPECT_FALSE(notify.saw("READY=1"));
   EXPECT_TRUE(notify.saw("WATCHDOG=1")) << "waiting for a device is not a stall";
-  EXPECT_EQ(sovd.terminate(), 0);
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how();
   const std::string err = test::read_text(tmp_ / "stderr.txt");
   EXPECT_NE(err.find(cfg.string() + ":2: frobnicate: unknown key"), std::string::npos) << err;
   EXPECT_NE(err.find("running on the built-in defaults"), std::string::npos) << err;
@@ -361,7 +424,7 @@ TEST_F(SovdRun, AMissingCalibrationIsReportedAndThePlaybackRecordingsOwnIsUsed) 
   ASSERT_TRUE(sovd.started());
   ASSERT_TRUE(notify.wait_for(is_ready, 60.0)) << test::read_text(tmp_ / "stderr.txt");
   notify.collect(1.5);
-  EXPECT_EQ(sovd.terminate(), 0);
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how();
   const std::string err = test::read_text(tmp_ / "stderr.txt");
   EXPECT_NE(err.find("calibration: "), std::string::npos);
   EXPECT_NE(err.find(missing), std::string::npos) << err;
@@ -408,7 +471,7 @@ TEST_F(SovdRun, ATechnicianUsesTheConsoleOverAPseudoTerminal) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const std::string stopped = term.command("record stop", "stopped:");
   EXPECT_NE(stopped.find("frames)"), std::string::npos) << stopped;
-  EXPECT_EQ(sovd.terminate(), 0) << test::read_text(tmp_ / "stderr.txt");
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how() << "\n" << test::read_text(tmp_ / "stderr.txt");
   std::filesystem::path recorded;
   for (const auto& e : std::filesystem::directory_iterator(tmp_ / "recordings")) recorded = e.path();
   ASSERT_FALSE(recorded.empty());
@@ -493,7 +556,7 @@ TEST_F(SovdRun, TheBeltFollowsTheDaemonAndItsLossAndReturnAreAnnounced) {
   ASSERT_TRUE(belt->ok);
   EXPECT_TRUE(wait_for_text(tmp_ / "stderr.txt", "belt connected", 30)) << err();
   EXPECT_TRUE(belt->heartbeat("degraded", 30)) << err();
-  EXPECT_EQ(sovd.terminate(), 0) << err();
+  EXPECT_EQ(sovd.terminate(), 0) << sovd.how() << "\n" << err();
   EXPECT_TRUE(belt->heartbeat("stopping", 10)) << "the last heartbeat says Stopping";
 }
 
@@ -522,7 +585,7 @@ TEST_F(SovdRun, TheConsoleRerunsTheSelfTestAndRestartsTheDaemonWithTheRestartExi
   EXPECT_NE(term.command("restart", "restarting").find("restarting"), std::string::npos);
   for (int i = 0; i < 400 && sovd.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   // 75: non-zero, so systemd's Restart=on-failure starts it again (systemd/sovd.service).
-  EXPECT_EQ(sovd.terminate(), 75) << test::read_text(tmp_ / "stderr.txt");
+  EXPECT_EQ(sovd.terminate(), 75) << sovd.how() << "\n" << test::read_text(tmp_ / "stderr.txt");
 }
 
 TEST_F(SovdRun, AnUnknownInjectionIsABadCommandLine) {
@@ -530,7 +593,7 @@ TEST_F(SovdRun, AnUnknownInjectionIsABadCommandLine) {
                    tmp_ / "stderr.txt");
   ASSERT_TRUE(sovd.started());
   for (int i = 0; i < 200 && sovd.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(sovd.terminate(), 2);
+  EXPECT_EQ(sovd.terminate(), 2) << sovd.how();
   EXPECT_NE(test::read_text(tmp_ / "stderr.txt").find("unknown thread 'rectify'"), std::string::npos);
 }
 

@@ -97,6 +97,15 @@ inline RunResult run_command(const std::string& command, const std::filesystem::
   return r;
 }
 
+/// How many times slower than a native run this run may be (SOV_TEST_TIME_SCALE, default 1; the
+/// aarch64 test preset sets it for qemu-aarch64). Tests multiply budgets that depend on the machine's
+/// speed by it (a stage's stall limit in a daemon's configuration), never a protocol's timing.
+inline int time_scale() {
+  const char* v = std::getenv("SOV_TEST_TIME_SCALE");
+  const int scale = v != nullptr ? std::atoi(v) : 1;
+  return scale >= 1 ? scale : 1;
+}
+
 inline std::filesystem::path shared_data_dir() {
   return SOV_SHARED_DATA_DIR;
 }
