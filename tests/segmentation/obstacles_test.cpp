@@ -375,8 +375,41 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   point_region[0] = 1;   // a stray label ...
   point_region[1] = -1;  // ... and a point without one, both on the box's first superpixel
   ASSERT_EQ(ctx.superpixel_of((*ctx.points)[0].pixel), ctx.superpixel_of((*ctx.points)[1].pixel));
-  refine_over_superpixels(ctx, selected, 2, point_region);
+  refine_over_superpixels(ctx, selected, ObstacleConfig{}, 2, point_region);
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
+}
+
+TEST(Obstacles, ASuperpixelGivesItsIdOnlyToThePointsAtItsRegionsDepth) {
+  // A superpixel across a sign's lower edge holds points of the wall 1.5 m behind it: they are
+  // not the sign's, whatever the superpixel's dominant region.
+  SyntheticScene scene;
+  scene.add({-0.6f, 0.0f, 1.3f, 1.7f, 1.5f});   // the sign
+  scene.add({-0.6f, 0.0f, 0.2f, 1.29f, 3.0f});  // the wall behind, under it in the image
+  FrameContext ctx = scene.context();
+  ctx.superpixel_scale = 1280;  // one superpixel for the whole image
+  ctx.superpixels = cv::Mat(1, 1, CV_32S, cv::Scalar(0));
+  ctx.superpixel_count = 1;
+  std::vector<std::uint8_t> selected(ctx.points->size(), 1);
+  std::vector<int> point_region(ctx.points->size());
+  int sign_points = 0;
+  for (std::size_t i = 0; i < point_region.size(); ++i) {
+    const bool sign = (*ctx.points)[i].p_cam.z() < 2.0f;
+    point_region[i] = sign ? 0 : -1;
+    sign_points += sign ? 1 : 0;
+  }
+  // A few of the wall's points carry another region; the sign's points dominate.
+  for (std::size_t i = 0, k = 0; i < point_region.size() && k < 10; ++i) {
+    if (point_region[i] < 0) point_region[i] = 1, ++k;
+  }
+  refine_over_superpixels(ctx, selected, ObstacleConfig{}, 2, point_region);
+  int sign_now = 0;
+  for (std::size_t i = 0; i < point_region.size(); ++i) {
+    const bool sign = (*ctx.points)[i].p_cam.z() < 2.0f;
+    EXPECT_EQ(point_region[i] == 0, sign);
+    sign_now += point_region[i] == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(sign_now, sign_points);
+  EXPECT_EQ(std::count(point_region.begin(), point_region.end(), 1), 10);
 }
 
 TEST(ObjectTracker, AnObjectWhoseClassFlipsKeepsItsIdOnlyByALargeOverlap) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <tuple>
@@ -53,7 +54,7 @@ ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVo
       print_timing_(std::getenv("SOV_OBSTACLES_TIMING") != nullptr) {}
 
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                             int region_count, std::vector<int>& point_region) {
+                             const ObstacleConfig& config, int region_count, std::vector<int>& point_region) {
   if (ctx.superpixels.empty() || ctx.superpixel_count <= 0 || region_count <= 0) return;
   const auto& pts = *ctx.points;
   const auto sp_count = static_cast<std::size_t>(ctx.superpixel_count);
@@ -74,10 +75,25 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
       }
     }
   }
+  // The depth of the dominant region's points on each superpixel (their mean).
+  std::vector<double> depth(sp_count, 0.0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    if (point_region[i] >= 0 && point_region[i] == dominant[sp]) depth[sp] += pts[i].p_cam.z();
+  }
+  for (std::size_t sp = 0; sp < sp_count; ++sp) {
+    if (dominant[sp] >= 0) depth[sp] /= counts[sp * r_count + static_cast<std::size_t>(dominant[sp])];
+  }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
-    const int d = dominant[static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel))];
-    if (d >= 0) point_region[i] = d;
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const int d = dominant[sp];
+    if (d < 0) continue;
+    // A superpixel straddling a depth edge (a sign's lower edge over the wall behind) gives its id
+    // only to the points at its dominant region's depth, as near as merge_close_regions joins.
+    const double z = pts[i].p_cam.z();
+    if (std::abs(z - depth[sp]) < config.merge_gap_m + config.merge_gap_per_m * std::min(z, depth[sp]))
+      point_region[i] = d;
   }
 }
 
@@ -134,7 +150,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   drop_sparse_hanging_regions(ctx, config_, regions, scratch_);
   merge_close_regions(ctx, config_, regions);
   const auto t_merge = std::chrono::steady_clock::now();
-  if (config_.superpixel_refine) refine_over_superpixels(ctx, selected, regions.count, regions.point_region);
+  if (config_.superpixel_refine)
+    refine_over_superpixels(ctx, selected, config_, regions.count, regions.point_region);
   const auto t_refine = std::chrono::steady_clock::now();
 
   std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));

@@ -38,9 +38,10 @@ class ObstacleSegmenter {
 };
 
 /// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every
-/// selected point on it takes that region. No-op without superpixels.
+/// selected point on it at that region's depth there (within merge_gap_m + merge_gap_per_m * z of
+/// the mean depth of its points on the superpixel) takes that region. No-op without superpixels.
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                             int region_count, std::vector<int>& point_region);
+                             const ObstacleConfig& config, int region_count, std::vector<int>& point_region);
 
 /// Drops the hanging regions (before they merge) that fill less than head_height_min_fill of their
 /// image box: the sparse halo of stereo fattening beside a trunk or a pole, hanging in the air,
