@@ -183,6 +183,38 @@ TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   ASSERT_EQ(objects_of(branch).size(), 1u);
 }
 
+TEST(Obstacles, ASparseHaloUnderABranchLeavesItsBoxToTheBranch) {
+  // Stereo leaves points at a branch's depth under it where the background is far: a tenth of
+  // the pixels of a band 0.25 m tall, hanging in the air with the branch. The branch is the rows
+  // it fills; the halo would make its box three times as tall, and its fill drop the whole object.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.45f, 1.55f, 3.0f});     // the branch, 10 cm thick
+  scene.add({-0.3f, 0.2f, 1.2f, 1.44f, 3.0f}, 10);  // the halo under it
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].bbox[1], 360 + 700 * (1.6 - 1.55) / 3.0, 3.0);
+  EXPECT_NEAR(objects[0].bbox[3], 360 + 700 * (1.6 - 1.45) / 3.0, 3.0);
+  EXPECT_NEAR(objects[0].size[0], 1.0, 0.05);
+  EXPECT_NEAR(objects[0].center[1], SyntheticScene::kCameraHeightM - 1.5, 0.02);
+}
+
+TEST(Obstacles, ASignWithABandHiddenByANearerBranchKeepsItsRowsUnderIt) {
+  // The trimming goes in from the box's first and last rows only: the rows of a sign under a
+  // branch before it are the sign's, across the band the branch hides.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.3f, 1.8f, 4.5f});   // the sign
+  scene.add({-0.8f, 0.8f, 1.5f, 1.62f, 2.5f});  // a branch before it, hiding its middle rows
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  const auto& sign = objects[0].center[2] > objects[1].center[2] ? objects[0] : objects[1];
+  EXPECT_TRUE(sign.head_height);
+  EXPECT_NEAR(sign.bbox[1], 360 + 700 * (1.6 - 1.8) / 4.5, 3.0);
+  EXPECT_NEAR(sign.bbox[3], 360 + 700 * (1.6 - 1.3) / 4.5, 3.0);
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the

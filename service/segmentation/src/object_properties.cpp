@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -116,6 +117,41 @@ double image_fill(const FrameContext& ctx, const std::vector<int>& members, cons
   if (members.empty()) return 0.0;
   const std::array<double, 4> b = robust_image_box(ctx, members, even_subsample(members), config, scratch);
   return fill_of_box(b, members.size());
+}
+
+void keep_dense_rows(const FrameContext& ctx, std::vector<int>& members, const ObstacleConfig& config,
+                     std::vector<float>& scratch) {
+  constexpr int kRowPx = 2;                                          // a block row of the fused model
+  const int smooth = std::max(0, config.head_height_fill_rows / 2);  // rows each side
+  if (members.size() < 2) return;
+  const auto& pts = *ctx.points;
+  const std::array<double, 4> b = robust_image_box(ctx, members, even_subsample(members), config, scratch);
+  const double width = b[2] - b[0];
+  if (!(width > 0)) return;
+  int v_lo = std::numeric_limits<int>::max(), v_hi = std::numeric_limits<int>::min();
+  for (int i : members) {
+    v_lo = std::min(v_lo, pts[static_cast<std::size_t>(i)].pixel.y);
+    v_hi = std::max(v_hi, pts[static_cast<std::size_t>(i)].pixel.y);
+  }
+  const int rows = (v_hi - v_lo) / kRowPx + 1;
+  std::vector<int> count(static_cast<std::size_t>(rows), 0);
+  for (int i : members)
+    ++count[static_cast<std::size_t>((pts[static_cast<std::size_t>(i)].pixel.y - v_lo) / kRowPx)];
+  // Each point stands for a kRowPx x kRowPx block: a block row of the box holds width / kRowPx.
+  const auto fill = [&](int r) {
+    int k = 0, n = 0;
+    for (int q = std::max(0, r - smooth); q <= std::min(rows - 1, r + smooth); ++q, ++n)
+      k += count[static_cast<std::size_t>(q)];
+    return kRowPx * static_cast<double>(k) / n / width;
+  };
+  int lo = 0, hi = rows - 1;
+  while (lo <= hi && fill(lo) < config.head_height_min_fill) ++lo;
+  while (hi >= lo && fill(hi) < config.head_height_min_fill) --hi;
+  if (lo > hi || (lo == 0 && hi == rows - 1)) return;
+  std::erase_if(members, [&](int i) {
+    const int r = (pts[static_cast<std::size_t>(i)].pixel.y - v_lo) / kRowPx;
+    return r < lo || r > hi;
+  });
 }
 
 double fill_of_box(const std::array<double, 4>& bbox, std::size_t points) {

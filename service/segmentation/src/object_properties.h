@@ -26,6 +26,17 @@ double image_fill(const FrameContext& ctx, const std::vector<int>& members, cons
 /// The same share for `points` points in the image box `bbox` (u0, v0, u1, v1).
 double fill_of_box(const std::array<double, 4>& bbox, std::size_t points);
 
+/// Keeps of the points `members` of a hanging region the image rows (the fused model's 2 px block
+/// rows) that it fills: its first and last rows go while their points cover less than
+/// head_height_min_fill of the region's robust image width (each row over head_height_fill_rows
+/// block rows); a gap inside stays (a nearer branch hiding a band of a sign). A branch or a sign
+/// is a surface seen whole, a few rows tall; stereo leaves a sparse halo at its depth under and
+/// over it where the background is far (the sky, beside the trunk it grows from), which would make
+/// its box several times as tall as it is and its fill drop it. Unchanged when no row fills that
+/// much (the object's own fill test decides then).
+void keep_dense_rows(const FrameContext& ctx, std::vector<int>& members, const ObstacleConfig& config,
+                     std::vector<float>& scratch);
+
 /// The camera-frame box of an object (centre +- size / 2).
 struct ObjectBox {
   Eigen::Vector3f lo, hi;

@@ -106,16 +106,21 @@ void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& 
       members[static_cast<std::size_t>(r)].push_back(static_cast<int>(i));
     }
   }
-  std::vector<std::uint8_t> drop(members.size(), 0);
-  bool any = false;
+  std::vector<int> all;
   for (std::size_t r = 0; r < members.size(); ++r) {
     if (members[r].empty()) continue;
-    drop[r] = image_fill(ctx, members[r], config, scratch) < config.head_height_min_fill;
-    any = any || drop[r] != 0;
-  }
-  if (!any) return;
-  for (int& r : regions.point_region) {
-    if (r >= 0 && drop[static_cast<std::size_t>(r)] != 0) r = -1;
+    all = members[r];
+    keep_dense_rows(ctx, members[r], config, scratch);
+    const bool drop = image_fill(ctx, members[r], config, scratch) < config.head_height_min_fill;
+    // Both lists ascend: what the trim left out, or all of a dropped region, goes.
+    auto kept = members[r].begin();
+    for (int i : all) {
+      if (!drop && kept != members[r].end() && *kept == i) {
+        ++kept;
+      } else {
+        regions.point_region[static_cast<std::size_t>(i)] = -1;
+      }
+    }
   }
 }
 
@@ -163,6 +168,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   std::vector<TrackCandidate> candidates;
   std::vector<std::size_t> kept;
   for (std::size_t r = 0; r < members.size(); ++r) {
+    // Merged hanging regions bring their halos along: the object is the rows they fill.
+    if (regions.region_hanging[r] != 0) keep_dense_rows(ctx, members[r], config_, scratch_);
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
     scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
     // Mostly a wall plane's points: a wall, though what joined it (the strip of a bin before it,

@@ -43,10 +43,10 @@ class ObstacleSegmenter {
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
                              const ObstacleConfig& config, int region_count, std::vector<int>& point_region);
 
-/// Drops the hanging regions (before they merge) that fill less than head_height_min_fill of their
-/// image box: the sparse halo of stereo fattening beside a trunk or a pole, hanging in the air,
-/// would otherwise join the branch it reaches (the region's box then covers the halo, and the
-/// branch is lost with it).
+/// Trims each hanging region (before they merge) to the rows it fills (keep_dense_rows), then
+/// drops those that fill less than head_height_min_fill of their image box: the sparse halo of
+/// stereo fattening beside a trunk or a pole, hanging in the air, would otherwise join the branch
+/// it reaches (the region's box then covers the halo, and the branch is lost with it).
 void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& config,
                                  UDisparityRegions& regions, std::vector<float>& scratch);
 

@@ -132,6 +132,11 @@ struct ObstacleConfig {
   /// tall along the horizon and the edge of the sky, hanging in the air (on the dev seeds 31 and
   /// 32, 35 of 197 false head-height detections were under 0.06 m, no true one under 0.09 m).
   float head_height_min_height_m = 0.06f;
+  /// A hanging region's first and last image rows go while they fill less than
+  /// head_height_min_fill of its width, each row's fill taken over this many of the fused
+  /// model's block rows (2 px) around it: stereo leaves a sparse halo at a branch's depth under
+  /// it where the background is far, and a thin branch far away leaves single rows with holes.
+  int head_height_fill_rows = 3;
   /// A wall: its best-fit plane within this of vertical, at least this wide and this tall.
   float wall_max_tilt_deg = 20.0f;
   float wall_min_width_m = 1.5f;
