@@ -215,6 +215,36 @@ TEST(Obstacles, ASignWithABandHiddenByANearerBranchKeepsItsRowsUnderIt) {
   EXPECT_NEAR(sign.bbox[3], 360 + 700 * (1.6 - 1.3) / 4.5, 3.0);
 }
 
+TEST(Obstacles, AHeadHeightObjectsHeightIsTheHeightItIsSeenWith) {
+  // A band 5 rows of blocks (10 px) tall at head height whose depth runs from 3 to 5 m (what
+  // stereo leaves along the horizon): its camera-frame y extent grows with the depth under a
+  // pitched head, the height it is seen with does not.
+  SyntheticScene scene;
+  for (int v = 301; v < 311; v += 2) {
+    for (int u = 501; u < 781; u += 2) {
+      const float z = 3.0f + 2.0f * static_cast<float>(u - 501) / 280.0f;
+      fusion::SegmentationPoint p;
+      p.p_cam = Eigen::Vector3f((u - 640) / 700.0f * z, (v - 360) / 700.0f * z, z);
+      p.pixel = {u, v};
+      p.confidence = 5;
+      scene.points().push_back(p);
+    }
+  }
+  FrameContext ctx = scene.context();
+  scene::SceneObject o;
+  o.bbox[1] = 300, o.bbox[3] = 310;
+  o.center[2] = 4.0;
+  EXPECT_NEAR(seen_height_m(ctx, o), 10 * 4.0 / 700, 1e-9);
+  ObstacleConfig any_height;
+  any_height.head_height_min_height_m = 0;
+  const auto all = objects_of(scene, any_height);
+  ASSERT_EQ(all.size(), 1u);
+  ASSERT_TRUE(all[0].head_height);
+  ASSERT_GT(all[0].size[1], ObstacleConfig{}.head_height_min_height_m);  // what the old test read
+  EXPECT_LT(seen_height_m(ctx, all[0]), ObstacleConfig{}.head_height_min_height_m);
+  EXPECT_TRUE(objects_of(scene).empty());
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the

@@ -47,6 +47,10 @@ std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::
 
 }  // namespace
 
+double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object) {
+  return (object.bbox[3] - object.bbox[1]) * object.center[2] / ctx.geometry.f_px;
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -181,7 +185,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
       o.object_class = scene::ObjectClass::kWall;
     if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
                               config_.head_height_min_fill ||
-                          o.size[1] < config_.head_height_min_height_m))
+                          seen_height_m(ctx, o) < config_.head_height_min_height_m))
       continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

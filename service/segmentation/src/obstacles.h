@@ -43,6 +43,11 @@ class ObstacleSegmenter {
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
                              const ObstacleConfig& config, int region_count, std::vector<int>& point_region);
 
+/// The height an object is seen with: its image box's rows at its depth (m). Unlike its camera-frame
+/// y extent it does not grow with the depth extent when the head is pitched (a streak along the
+/// horizon, a few rows tall, reaches far in depth).
+double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object);
+
 /// Trims each hanging region (before they merge) to the rows it fills (keep_dense_rows), then
 /// drops those that fill less than head_height_min_fill of their image box: the sparse halo of
 /// stereo fattening beside a trunk or a pole, hanging in the air, would otherwise join the branch

@@ -128,9 +128,12 @@ struct ObstacleConfig {
   /// true head-height detections fill a median 0.57 of their box, 90 % over 0.32; the false ones a
   /// median 0.11).
   float head_height_min_fill = 0.2f;
-  /// ... and is at least this tall (its camera-frame y extent): stereo leaves streaks a few rows
-  /// tall along the horizon and the edge of the sky, hanging in the air (on the dev seeds 31 and
-  /// 32, 35 of 197 false head-height detections were under 0.06 m, no true one under 0.09 m).
+  /// ... and is at least this tall as it is seen (its image box's rows at its depth; not its
+  /// camera-frame y extent, which a deep object under a pitched head inflates): stereo leaves
+  /// streaks a few rows tall along the horizon and the edge of the sky, hanging in the air (on the
+  /// dev seeds 31 and 32, 35 of 197 false head-height detections were under 0.06 m by the y
+  /// extent, no true one under 0.09 m; on seeds 31-33 with the rows trimmed, 35 of 271 false ones
+  /// were seen under 0.06 m tall, no true one under 0.067 m).
   float head_height_min_height_m = 0.06f;
   /// A hanging region's first and last image rows go while they fill less than
   /// head_height_min_fill of its width, each row's fill taken over this many of the fused
