@@ -183,6 +183,68 @@ TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   ASSERT_EQ(objects_of(branch).size(), 1u);
 }
 
+TEST(Obstacles, ASparseHaloUnderABranchLeavesItsBoxToTheBranch) {
+  // Stereo leaves points at a branch's depth under it where the background is far: a tenth of
+  // the pixels of a band 0.25 m tall, hanging in the air with the branch. The branch is the rows
+  // it fills; the halo would make its box three times as tall, and its fill drop the whole object.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.45f, 1.55f, 3.0f});     // the branch, 10 cm thick
+  scene.add({-0.3f, 0.2f, 1.2f, 1.44f, 3.0f}, 10);  // the halo under it
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_NEAR(objects[0].bbox[1], 360 + 700 * (1.6 - 1.55) / 3.0, 3.0);
+  EXPECT_NEAR(objects[0].bbox[3], 360 + 700 * (1.6 - 1.45) / 3.0, 3.0);
+  EXPECT_NEAR(objects[0].size[0], 1.0, 0.05);
+  EXPECT_NEAR(objects[0].center[1], SyntheticScene::kCameraHeightM - 1.5, 0.02);
+}
+
+TEST(Obstacles, ASignWithABandHiddenByANearerBranchKeepsItsRowsUnderIt) {
+  // The trimming goes in from the box's first and last rows only: the rows of a sign under a
+  // branch before it are the sign's, across the band the branch hides.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.3f, 1.8f, 4.5f});   // the sign
+  scene.add({-0.8f, 0.8f, 1.5f, 1.62f, 2.5f});  // a branch before it, hiding its middle rows
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  const auto& sign = objects[0].center[2] > objects[1].center[2] ? objects[0] : objects[1];
+  EXPECT_TRUE(sign.head_height);
+  EXPECT_NEAR(sign.bbox[1], 360 + 700 * (1.6 - 1.8) / 4.5, 3.0);
+  EXPECT_NEAR(sign.bbox[3], 360 + 700 * (1.6 - 1.3) / 4.5, 3.0);
+}
+
+TEST(Obstacles, AHeadHeightObjectsHeightIsTheHeightItIsSeenWith) {
+  // A band 5 rows of blocks (10 px) tall at head height whose depth runs from 3 to 5 m (what
+  // stereo leaves along the horizon): its camera-frame y extent grows with the depth under a
+  // pitched head, the height it is seen with does not.
+  SyntheticScene scene;
+  for (int v = 301; v < 311; v += 2) {
+    for (int u = 501; u < 781; u += 2) {
+      const float z = 3.0f + 2.0f * static_cast<float>(u - 501) / 280.0f;
+      fusion::SegmentationPoint p;
+      p.p_cam = Eigen::Vector3f((u - 640) / 700.0f * z, (v - 360) / 700.0f * z, z);
+      p.pixel = {u, v};
+      p.confidence = 5;
+      scene.points().push_back(p);
+    }
+  }
+  FrameContext ctx = scene.context();
+  scene::SceneObject o;
+  o.bbox[1] = 300, o.bbox[3] = 310;
+  o.center[2] = 4.0;
+  EXPECT_NEAR(seen_height_m(ctx, o), 10 * 4.0 / 700, 1e-9);
+  ObstacleConfig any_height;
+  any_height.head_height_min_height_m = 0;
+  const auto all = objects_of(scene, any_height);
+  ASSERT_EQ(all.size(), 1u);
+  ASSERT_TRUE(all[0].head_height);
+  ASSERT_GT(all[0].size[1], ObstacleConfig{}.head_height_min_height_m);  // what the old test read
+  EXPECT_LT(seen_height_m(ctx, all[0]), ObstacleConfig{}.head_height_min_height_m);
+  EXPECT_TRUE(objects_of(scene).empty());
+}
+
 TEST(Obstacles, WhatIsSeenOverABoxIsNoHangingObject) {
   // A panel too narrow for a wall behind a narrower box: over the box only its upper part is
   // seen, all of it above head_height_lower_m, with the box nearer right under it in the
@@ -375,8 +437,41 @@ TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {
   point_region[0] = 1;   // a stray label ...
   point_region[1] = -1;  // ... and a point without one, both on the box's first superpixel
   ASSERT_EQ(ctx.superpixel_of((*ctx.points)[0].pixel), ctx.superpixel_of((*ctx.points)[1].pixel));
-  refine_over_superpixels(ctx, selected, 2, point_region);
+  refine_over_superpixels(ctx, selected, ObstacleConfig{}, 2, point_region);
   EXPECT_TRUE(std::all_of(point_region.begin(), point_region.end(), [](int r) { return r == 0; }));
+}
+
+TEST(Obstacles, ASuperpixelGivesItsIdOnlyToThePointsAtItsRegionsDepth) {
+  // A superpixel across a sign's lower edge holds points of the wall 1.5 m behind it: they are
+  // not the sign's, whatever the superpixel's dominant region.
+  SyntheticScene scene;
+  scene.add({-0.6f, 0.0f, 1.3f, 1.7f, 1.5f});   // the sign
+  scene.add({-0.6f, 0.0f, 0.2f, 1.29f, 3.0f});  // the wall behind, under it in the image
+  FrameContext ctx = scene.context();
+  ctx.superpixel_scale = 1280;  // one superpixel for the whole image
+  ctx.superpixels = cv::Mat(1, 1, CV_32S, cv::Scalar(0));
+  ctx.superpixel_count = 1;
+  std::vector<std::uint8_t> selected(ctx.points->size(), 1);
+  std::vector<int> point_region(ctx.points->size());
+  int sign_points = 0;
+  for (std::size_t i = 0; i < point_region.size(); ++i) {
+    const bool sign = (*ctx.points)[i].p_cam.z() < 2.0f;
+    point_region[i] = sign ? 0 : -1;
+    sign_points += sign ? 1 : 0;
+  }
+  // A few of the wall's points carry another region; the sign's points dominate.
+  for (std::size_t i = 0, k = 0; i < point_region.size() && k < 10; ++i) {
+    if (point_region[i] < 0) point_region[i] = 1, ++k;
+  }
+  refine_over_superpixels(ctx, selected, ObstacleConfig{}, 2, point_region);
+  int sign_now = 0;
+  for (std::size_t i = 0; i < point_region.size(); ++i) {
+    const bool sign = (*ctx.points)[i].p_cam.z() < 2.0f;
+    EXPECT_EQ(point_region[i] == 0, sign);
+    sign_now += point_region[i] == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(sign_now, sign_points);
+  EXPECT_EQ(std::count(point_region.begin(), point_region.end(), 1), 10);
 }
 
 TEST(ObjectTracker, AnObjectWhoseClassFlipsKeepsItsIdOnlyByALargeOverlap) {

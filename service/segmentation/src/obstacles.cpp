@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <tuple>
@@ -46,6 +47,10 @@ std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::
 
 }  // namespace
 
+double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object) {
+  return (object.bbox[3] - object.bbox[1]) * object.center[2] / ctx.geometry.f_px;
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -53,7 +58,7 @@ ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVo
       print_timing_(std::getenv("SOV_OBSTACLES_TIMING") != nullptr) {}
 
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                             int region_count, std::vector<int>& point_region) {
+                             const ObstacleConfig& config, int region_count, std::vector<int>& point_region) {
   if (ctx.superpixels.empty() || ctx.superpixel_count <= 0 || region_count <= 0) return;
   const auto& pts = *ctx.points;
   const auto sp_count = static_cast<std::size_t>(ctx.superpixel_count);
@@ -74,10 +79,25 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
       }
     }
   }
+  // The depth of the dominant region's points on each superpixel (their mean).
+  std::vector<double> depth(sp_count, 0.0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    if (point_region[i] >= 0 && point_region[i] == dominant[sp]) depth[sp] += pts[i].p_cam.z();
+  }
+  for (std::size_t sp = 0; sp < sp_count; ++sp) {
+    if (dominant[sp] >= 0) depth[sp] /= counts[sp * r_count + static_cast<std::size_t>(dominant[sp])];
+  }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
-    const int d = dominant[static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel))];
-    if (d >= 0) point_region[i] = d;
+    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const int d = dominant[sp];
+    if (d < 0) continue;
+    // A superpixel straddling a depth edge (a sign's lower edge over the wall behind) gives its id
+    // only to the points at its dominant region's depth, as near as merge_close_regions joins.
+    const double z = pts[i].p_cam.z();
+    if (std::abs(z - depth[sp]) < config.merge_gap_m + config.merge_gap_per_m * std::min(z, depth[sp]))
+      point_region[i] = d;
   }
 }
 
@@ -90,16 +110,21 @@ void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& 
       members[static_cast<std::size_t>(r)].push_back(static_cast<int>(i));
     }
   }
-  std::vector<std::uint8_t> drop(members.size(), 0);
-  bool any = false;
+  std::vector<int> all;
   for (std::size_t r = 0; r < members.size(); ++r) {
     if (members[r].empty()) continue;
-    drop[r] = image_fill(ctx, members[r], config, scratch) < config.head_height_min_fill;
-    any = any || drop[r] != 0;
-  }
-  if (!any) return;
-  for (int& r : regions.point_region) {
-    if (r >= 0 && drop[static_cast<std::size_t>(r)] != 0) r = -1;
+    all = members[r];
+    keep_dense_rows(ctx, members[r], config, scratch);
+    const bool drop = image_fill(ctx, members[r], config, scratch) < config.head_height_min_fill;
+    // Both lists ascend: what the trim left out, or all of a dropped region, goes.
+    auto kept = members[r].begin();
+    for (int i : all) {
+      if (!drop && kept != members[r].end() && *kept == i) {
+        ++kept;
+      } else {
+        regions.point_region[static_cast<std::size_t>(i)] = -1;
+      }
+    }
   }
 }
 
@@ -134,7 +159,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   drop_sparse_hanging_regions(ctx, config_, regions, scratch_);
   merge_close_regions(ctx, config_, regions);
   const auto t_merge = std::chrono::steady_clock::now();
-  if (config_.superpixel_refine) refine_over_superpixels(ctx, selected, regions.count, regions.point_region);
+  if (config_.superpixel_refine)
+    refine_over_superpixels(ctx, selected, config_, regions.count, regions.point_region);
   const auto t_refine = std::chrono::steady_clock::now();
 
   std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));
@@ -146,6 +172,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   std::vector<TrackCandidate> candidates;
   std::vector<std::size_t> kept;
   for (std::size_t r = 0; r < members.size(); ++r) {
+    // Merged hanging regions bring their halos along: the object is the rows they fill.
+    if (regions.region_hanging[r] != 0) keep_dense_rows(ctx, members[r], config_, scratch_);
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
     scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
     // Mostly a wall plane's points: a wall, though what joined it (the strip of a bin before it,
@@ -157,7 +185,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
       o.object_class = scene::ObjectClass::kWall;
     if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
                               config_.head_height_min_fill ||
-                          o.size[1] < config_.head_height_min_height_m))
+                          seen_height_m(ctx, o) < config_.head_height_min_height_m))
       continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

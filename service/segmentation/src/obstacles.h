@@ -38,14 +38,20 @@ class ObstacleSegmenter {
 };
 
 /// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every
-/// selected point on it takes that region. No-op without superpixels.
+/// selected point on it at that region's depth there (within merge_gap_m + merge_gap_per_m * z of
+/// the mean depth of its points on the superpixel) takes that region. No-op without superpixels.
 void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
-                             int region_count, std::vector<int>& point_region);
+                             const ObstacleConfig& config, int region_count, std::vector<int>& point_region);
 
-/// Drops the hanging regions (before they merge) that fill less than head_height_min_fill of their
-/// image box: the sparse halo of stereo fattening beside a trunk or a pole, hanging in the air,
-/// would otherwise join the branch it reaches (the region's box then covers the halo, and the
-/// branch is lost with it).
+/// The height an object is seen with: its image box's rows at its depth (m). Unlike its camera-frame
+/// y extent it does not grow with the depth extent when the head is pitched (a streak along the
+/// horizon, a few rows tall, reaches far in depth).
+double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object);
+
+/// Trims each hanging region (before they merge) to the rows it fills (keep_dense_rows), then
+/// drops those that fill less than head_height_min_fill of their image box: the sparse halo of
+/// stereo fattening beside a trunk or a pole, hanging in the air, would otherwise join the branch
+/// it reaches (the region's box then covers the halo, and the branch is lost with it).
 void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& config,
                                  UDisparityRegions& regions, std::vector<float>& scratch);
 
