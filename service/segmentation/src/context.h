@@ -3,6 +3,7 @@
 // with each point's height above the ground and ground label, the superpixels and the motion.
 // Internal to the component.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -70,6 +71,40 @@ struct FrameContext {
     return superpixels.at<int>(std::min(px.y / superpixel_scale, superpixels.rows - 1),
                                std::min(px.x / superpixel_scale, superpixels.cols - 1));
   }
+};
+
+/// \brief FrameContext::superpixel_of without its two divisions a pixel (a third of a point's label
+/// vote when the scale is a variable): each image row's superpixel row and each image column's
+/// superpixel column, built once a frame. The same superpixel as superpixel_of for every pixel.
+class SuperpixelLookup {
+ public:
+  /// Needs ctx.superpixels non-empty; ctx must outlive the lookup.
+  explicit SuperpixelLookup(const FrameContext& ctx) : ctx_(ctx) {
+    const int w = ctx.geometry.size.width, h = ctx.geometry.size.height;
+    cols_.resize(static_cast<std::size_t>(std::max(0, w)));
+    rows_.resize(static_cast<std::size_t>(std::max(0, h)));
+    for (int u = 0; u < w; ++u)
+      cols_[static_cast<std::size_t>(u)] = std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1);
+    for (int v = 0; v < h; ++v)
+      rows_[static_cast<std::size_t>(v)] =
+          ctx.superpixels.ptr<int>(std::min(v / ctx.superpixel_scale, ctx.superpixels.rows - 1));
+  }
+  int of(const cv::Point2i& px) const {
+    if (px.x < 0 || px.y < 0 || px.x >= static_cast<int>(cols_.size()) ||
+        px.y >= static_cast<int>(rows_.size())) {
+      return ctx_.superpixel_of(px);  // outside the image: the plain formula, whatever it gives
+    }
+    return rows_[static_cast<std::size_t>(px.y)][cols_[static_cast<std::size_t>(px.x)]];
+  }
+  /// The superpixel labels along image row v (index them with column()); v inside the image.
+  const int* row(int v) const { return rows_[static_cast<std::size_t>(v)]; }
+  /// The superpixel column of image column u (inside the image).
+  int column(int u) const { return cols_[static_cast<std::size_t>(u)]; }
+
+ private:
+  const FrameContext& ctx_;
+  std::vector<int> cols_;
+  std::vector<const int*> rows_;
 };
 
 /// \brief Object identifiers, unique over the stage's life (1..65534, then they wrap).

@@ -5,10 +5,13 @@
 #include <cstdint>
 #include <numbers>
 
+#include "parallel_chunks.h"
+
 namespace sov::segmentation {
 namespace {
 
 constexpr float kDegPerRad = static_cast<float>(180.0 / std::numbers::pi);
+constexpr int kMinPointsPerChunk = 8192;  // parallel_chunks.h
 
 /// Accumulated weight of one map cell and its points furthest round to either side: a cell stands
 /// for the points between them, so an obstacle keeps its full angular extent (its mean would
@@ -37,20 +40,35 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
   std::vector<Cell> map(static_cast<std::size_t>(n_theta) * n_range);
   const Eigen::Vector3f fwd = ground.forward.cast<float>(), right = ground.right.cast<float>();
   const float big = std::max(config.min_cell_area_m2, 1e-6f);
-  auto add = [&](const Eigen::Vector3f& X, float w) {
-    const float f = fwd.dot(X), l = right.dot(X);
-    const float r = std::hypot(f, l);
-    if (!(r < max_range)) return;
-    const float theta = std::atan2(l, f) * kDegPerRad + 180.0f;
-    const int ti = std::clamp(static_cast<int>(theta / config.theta_bin_deg), 0, n_theta - 1);
-    const int ri = std::min(n_range - 1, static_cast<int>(r / config.range_bin_m));
-    Cell& c = map[static_cast<std::size_t>(ti) * n_range + ri];
-    c.weight += w;
-    if (theta < c.theta_lo) c.theta_lo = theta, c.lo = {f, l};
-    if (theta > c.theta_hi) c.theta_hi = theta, c.hi = {f, l};
+  // Each point's cell and azimuth (a hypot and an atan2 a point, the most of the work) in
+  // parallel; then the cells' sums in the points' order, as one loop would add them.
+  struct Polar {
+    int cell = -1;  ///< -1: out of range
+    float theta = 0, f = 0, l = 0;
   };
-  for (std::size_t i = 0; i < points.size(); ++i) add(points[i], i < weight.size() ? weight[i] : big);
-  for (const Eigen::Vector3f& X : always) add(X, big);
+  const std::size_t n = points.size() + always.size();
+  std::vector<Polar> polar(n);
+  parallel_chunks(Chunks(static_cast<int>(n), kMinPointsPerChunk), [&](int, int begin, int end) {
+    for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+      const Eigen::Vector3f& X = i < points.size() ? points[i] : always[i - points.size()];
+      const float f = fwd.dot(X), l = right.dot(X);
+      const float r = std::hypot(f, l);
+      if (!(r < max_range)) continue;
+      const float theta = std::atan2(l, f) * kDegPerRad + 180.0f;
+      const int ti = std::clamp(static_cast<int>(theta / config.theta_bin_deg), 0, n_theta - 1);
+      const int ri = std::min(n_range - 1, static_cast<int>(r / config.range_bin_m));
+      polar[i] = {ti * n_range + ri, theta, f, l};
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    const Polar& p = polar[i];
+    if (p.cell < 0) continue;
+    const float w = i < points.size() ? (i < weight.size() ? weight[i] : big) : big;
+    Cell& c = map[static_cast<std::size_t>(p.cell)];
+    c.weight += w;
+    if (p.theta < c.theta_lo) c.theta_lo = p.theta, c.lo = {p.f, p.l};
+    if (p.theta > c.theta_hi) c.theta_hi = p.theta, c.hi = {p.f, p.l};
+  }
   // A cell with points blocks when its 3x3 neighbourhood holds enough surface: the end of an
   // obstacle (a cell it only just reaches into) blocks with the rest of it, while a sparse cluster
   // of outliers needs the surface on its own.
@@ -136,6 +154,9 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
   if (ctx.points != nullptr) {
     const auto& pts = *ctx.points;
     const double px_m = config.model_pixel_px / std::max(ctx.geometry.f_px, 1.0);
+    points.reserve(pts.size());
+    weight.reserve(pts.size());
+    remember.reserve(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (i < ctx.is_ground.size() && ctx.is_ground[i] != 0) continue;
       if (ctx.ground && i < ctx.height.size() &&

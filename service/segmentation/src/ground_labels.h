@@ -49,6 +49,14 @@ void drop_loose_ground(cv::Mat& labels, const cv::Mat& loose);
 /// `pixel`, the point's projection); T is the image's element type (std::uint16_t for labels).
 template <typename T = std::uint16_t>
 inline void paint_point(cv::Mat& labels, const cv::Point2i& pixel, int scale, T label) {
+  if (scale == 2 && pixel.x >= 1 && pixel.y >= 1 && pixel.x < labels.cols && pixel.y < labels.rows) {
+    // The model's 2x2 block inside the image, the common case, written directly: the general
+    // loop below becomes a call to memset for each of its two rows of two pixels.
+    T* above = labels.ptr<T>(pixel.y - 1);
+    T* row = labels.ptr<T>(pixel.y);
+    above[pixel.x - 1] = above[pixel.x] = row[pixel.x - 1] = row[pixel.x] = label;
+    return;
+  }
   const int u0 = std::max(0, pixel.x - scale / 2), v0 = std::max(0, pixel.y - scale / 2);
   const int u1 = std::min(labels.cols - 1, pixel.x + (scale - 1) / 2),
             v1 = std::min(labels.rows - 1, pixel.y + (scale - 1) / 2);

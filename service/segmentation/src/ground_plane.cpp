@@ -13,13 +13,16 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinQ = -2.5;   ///< n . r of the nearest ground rows used (z >= h / 2.5)
 constexpr double kMaxQ = -0.02;  ///< ... and of the farthest (near the horizon the line is noise)
 
-/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1) and its disparity.
+/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1), its disparity and its point
+/// X = r * fb / disparity (computed once: every refinement pass reads it).
 struct Sample {
   Eigen::Vector3d r;
   double disparity;
+  Eigen::Vector3d X;
 };
 
-std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step) {
+std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step,
+                                 double fb) {
   std::vector<Sample> out;
   out.reserve(static_cast<std::size_t>(disparity.rows / step + 1) *
               static_cast<std::size_t>(disparity.cols / step + 1));
@@ -30,7 +33,9 @@ std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::Recti
     for (int u = step / 2; u < disparity.cols; u += step) {
       const float d = row[u];
       if (!(d > 0)) continue;
-      out.push_back({Eigen::Vector3d((u + 0.5 - g.cx) * inv_f, y, 1.0), d});
+      const Eigen::Vector3d r((u + 0.5 - g.cx) * inv_f, y, 1.0);
+      const double disp = d;
+      out.push_back({r, disp, r * (fb / disp)});
     }
   }
   return out;
@@ -53,8 +58,7 @@ int refine(const std::vector<Sample>& samples, double fb, double inlier_m, Groun
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   int n = 0;
   for (const Sample& s : samples) {
-    const Eigen::Vector3d X = s.r * (fb / s.disparity);
-    if (std::abs(plane->height(X)) >= inlier_m) continue;
+    if (std::abs(plane->height(s.X)) >= inlier_m) continue;
     A += s.r * s.r.transpose();
     b += s.r * s.disparity;
     ++n;
@@ -88,7 +92,7 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   }
   const double fb = g.f_px * g.baseline_m;
   const Eigen::Vector3d n0 = up_prior.normalized();
-  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step));
+  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step), fb);
 
   // The V-disparity with gravity-aligned rows: row q = n0 . r (constant along the horizon's
   // direction), column = disparity. The ground is the line disparity = a * q + c, a = -fb / height,
@@ -162,7 +166,7 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   refine(samples, fb, config.inlier_m * 0.5, &*plane);
   int n = 0;
   for (const Sample& s : samples) {
-    if (std::abs(plane->height(Eigen::Vector3d(s.r * (fb / s.disparity)))) < config.inlier_m) ++n;
+    if (std::abs(plane->height(s.X)) < config.inlier_m) ++n;
   }
   if (inliers) *inliers = n;
   if (n < config.min_inliers || plane->d < config.min_height_m || plane->d > config.max_height_m) {

@@ -8,33 +8,47 @@
 #include "negative_obstacles.h"
 #include "object_feet.h"
 #include "obstacles.h"
+#include "parallel_chunks.h"
 #include "sov/scene/labels.h"
 #include "sov/segmentation/gravity.h"
 
 namespace sov::segmentation {
 namespace {
 
+constexpr int kMinRowPairsPerChunk = 16;  // parallel_chunks.h
+
 /// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
-/// with a disparity, as the fused model would hold it at half resolution.
+/// with a disparity, as the fused model would hold it at half resolution. Chunks of rows in
+/// parallel, each into its own list, joined in row order.
 void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                            std::vector<fusion::SegmentationPoint>& out) {
   out.clear();
   const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
-  for (int v = 0; v + 1 < disparity.rows; v += 2) {
-    const float* row = disparity.ptr<float>(v);
-    for (int u = 0; u + 1 < disparity.cols; u += 2) {
-      const float d = row[u];
-      if (!(d > 0)) continue;
-      const double z = fb / d;
-      if (z < 0.3) continue;
-      fusion::SegmentationPoint p;
-      p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
-                                static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
-      p.confidence = 1;
-      p.pixel = {u + 1, v + 1};
-      out.push_back(p);
+  const Chunks chunks(disparity.rows / 2, kMinRowPairsPerChunk);
+  std::vector<std::vector<fusion::SegmentationPoint>> parts(static_cast<std::size_t>(chunks.count));
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::vector<fusion::SegmentationPoint>& part = parts[static_cast<std::size_t>(chunk)];
+    part.reserve(static_cast<std::size_t>(end - begin) * static_cast<std::size_t>(disparity.cols / 2));
+    for (int v = 2 * begin; v < 2 * end; v += 2) {
+      const float* row = disparity.ptr<float>(v);
+      for (int u = 0; u + 1 < disparity.cols; u += 2) {
+        const float d = row[u];
+        if (!(d > 0)) continue;
+        const double z = fb / d;
+        if (z < 0.3) continue;
+        fusion::SegmentationPoint p;
+        p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
+                                  static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
+        p.confidence = 1;
+        p.pixel = {u + 1, v + 1};
+        part.push_back(p);
+      }
     }
-  }
+  });
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  out.reserve(total);
+  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
 }
 
 }  // namespace
@@ -156,7 +170,9 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   drop_loose_ground(out.labels, loose_ground);  // after the feet: they walk over the loose ground
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();
-  for (std::uint8_t gnd : ctx.is_ground) out.ground_points += gnd;
+  std::size_t ground_points = 0;  // a local sum: the compiler vectorises it
+  for (std::uint8_t gnd : ctx.is_ground) ground_points += gnd;
+  out.ground_points = ground_points;
   m.previous_labels = out.labels;
   return out;
 }

@@ -1,0 +1,215 @@
+// The segmentation's parallel passes (parallel_chunks.h) and the lookups that replaced per-pixel
+// divisions give the results of the plain serial loops: on one thread and on several alike.
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "context.h"
+#include "ground_labels.h"
+#include "object_feet.h"
+#include "parallel_chunks.h"
+#include "sov/scene/labels.h"
+#include "synthetic_scene.h"
+
+namespace sov::segmentation {
+namespace {
+
+/// Sets OpenCV's worker count for a scope.
+class Threads {
+ public:
+  explicit Threads(int n) : before_(cv::getNumThreads()) { cv::setNumThreads(n); }
+  ~Threads() { cv::setNumThreads(before_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
+
+ private:
+  int before_;
+};
+
+TEST(ParallelChunks, ChunksCoverTheRangeInOrderWithAtLeastTheLeastWork) {
+  for (int n : {0, 1, 7, 100, 8191, 8192, 20000, 1000000}) {
+    const Chunks c(n, 1000);
+    ASSERT_GE(c.count, 1) << n;
+    ASSERT_LE(c.count, Chunks::kMaxChunks) << n;
+    EXPECT_EQ(c.begin(0), 0) << n;
+    EXPECT_EQ(c.end(c.count - 1), n) << n;
+    for (int k = 0; k < c.count; ++k) {
+      EXPECT_LE(c.begin(k), c.end(k)) << n;
+      if (c.count > 1) {
+        EXPECT_GE(c.end(k) - c.begin(k), 1000) << n << " chunk " << k;
+      }
+      if (k > 0) {
+        EXPECT_EQ(c.begin(k), c.end(k - 1)) << n;
+      }
+    }
+  }
+}
+
+TEST(ParallelChunks, EveryIndexIsVisitedOnceByItsChunkOnOneThreadAndOnSeveral) {
+  const Chunks c(100000, 1000);
+  ASSERT_EQ(c.count, Chunks::kMaxChunks);
+  for (int threads : {1, 4}) {
+    const Threads scope(threads);
+    std::vector<int> owner(100000, -1), visits(100000, 0);
+    parallel_chunks(c, [&](int chunk, int begin, int end) {
+      for (int i = begin; i < end; ++i)
+        owner[static_cast<std::size_t>(i)] = chunk, ++visits[static_cast<std::size_t>(i)];
+    });
+    for (int k = 0; k < c.count; ++k) {
+      for (int i = c.begin(k); i < c.end(k); ++i) {
+        ASSERT_EQ(owner[static_cast<std::size_t>(i)], k) << threads << " threads, index " << i;
+        ASSERT_EQ(visits[static_cast<std::size_t>(i)], 1) << threads << " threads, index " << i;
+      }
+    }
+  }
+}
+
+TEST(SuperpixelLookup, GivesSuperpixelOfForEveryPixelAndOutside) {
+  // 1283 x 721 at scale 8 over a 90 x 160 grid: the last row and columns clamp to the grid's edge.
+  FrameContext ctx;
+  ctx.geometry.size = {1283, 721};
+  ctx.superpixel_scale = 8;
+  ctx.superpixels = cv::Mat(90, 160, CV_32SC1);
+  for (int r = 0; r < 90; ++r)
+    for (int c = 0; c < 160; ++c) ctx.superpixels.at<int>(r, c) = r * 160 + c;
+  ctx.superpixel_count = 90 * 160;
+  const SuperpixelLookup lookup(ctx);
+  for (int v = 0; v < 721; ++v) {
+    for (int u = 0; u < 1283; ++u) {
+      ASSERT_EQ(lookup.of({u, v}), ctx.superpixel_of({u, v})) << u << "," << v;
+      ASSERT_EQ(lookup.row(v)[lookup.column(u)], ctx.superpixel_of({u, v})) << u << "," << v;
+    }
+  }
+  // Past the image's right and bottom edges: the plain formula's clamped answer.
+  EXPECT_EQ(lookup.of({1290, 730}), ctx.superpixel_of({1290, 730}));
+}
+
+TEST(PaintPoint, TheBlockInsideAndAtTheEdgesIsThePixelAndTheOnesLeftAndAbove) {
+  cv::Mat labels = cv::Mat::zeros(6, 7, CV_16UC1);
+  paint_point(labels, {3, 2}, 2, std::uint16_t{9});  // inside: (2..3, 1..2)
+  paint_point(labels, {0, 0}, 2, std::uint16_t{4});  // the top-left corner: the pixel only
+  paint_point(labels, {6, 5}, 2, std::uint16_t{5});  // the bottom-right corner: (5..6, 4..5)
+  paint_point(labels, {0, 4}, 2, std::uint16_t{6});  // the left edge: (0, 3..4)
+  cv::Mat expected = cv::Mat::zeros(6, 7, CV_16UC1);
+  expected(cv::Rect(2, 1, 2, 2)).setTo(9);
+  expected.at<std::uint16_t>(0, 0) = 4;
+  expected(cv::Rect(5, 4, 2, 2)).setTo(5);
+  expected(cv::Rect(0, 3, 1, 2)).setTo(6);
+  EXPECT_EQ(cv::countNonZero(labels != expected), 0);
+  // A 4-pixel block (scale 4: pixel - 2 .. pixel + 1) takes the general path.
+  cv::Mat big = cv::Mat::zeros(6, 7, CV_16UC1);
+  paint_point(big, {3, 3}, 4, std::uint16_t{2});
+  EXPECT_EQ(cv::countNonZero(big(cv::Rect(1, 1, 4, 4)) == 2), 16);
+  EXPECT_EQ(cv::countNonZero(big), 16);
+}
+
+/// A frame of the synthetic camera: a level ground 1.6 m under the camera seen in the lower half, a box's
+/// face at 4 m, a grid of superpixels (scale 8, 16 x 16 px each) and points on every 2x2 block.
+struct Frame {
+  Frame() {
+    geometry = testing::SyntheticScene().context().geometry;  // 1280 x 720, f 700 px, baseline 0.15 m
+    const double fb = geometry.f_px * geometry.baseline_m;
+    disparity = cv::Mat::zeros(geometry.size, CV_32FC1);
+    for (int v = 0; v < 720; ++v) {
+      for (int u = 0; u < 1280; ++u) {
+        const bool box = u >= 500 && u < 700 && v >= 250 && v < 520;
+        // The ground's disparity with a ripple of +-0.4 px (some of it leaves the label band).
+        const double ground = v > 370 ? (v + 0.5 - 360) / 1.6 * 0.15 + 0.4 * std::sin(0.05 * u + 0.3 * v) : 0;
+        disparity.at<float>(v, u) = static_cast<float>(box ? fb / 4.0 : ground);
+      }
+    }
+    superpixels = cv::Mat(90, 160, CV_32SC1);
+    for (int r = 0; r < 90; ++r)
+      for (int c = 0; c < 160; ++c) superpixels.at<int>(r, c) = (r / 2) * 80 + c / 2;
+    for (int v = 1; v < 720; v += 2) {
+      for (int u = 1; u < 1280; u += 2) {
+        const float d = disparity.at<float>(v - 1, u - 1);
+        if (!(d > 0)) continue;
+        const double z = fb / d;
+        fusion::SegmentationPoint p;
+        p.p_cam = Eigen::Vector3f(static_cast<float>((u - 640) / 700.0 * z),
+                                  static_cast<float>((v - 360) / 700.0 * z), static_cast<float>(z));
+        p.pixel = {u, v};
+        p.pixel_prev = {static_cast<float>(u) - 1.5f, static_cast<float>(v) + 0.5f};
+        points.push_back(p);
+      }
+    }
+    previous = cv::Mat(geometry.size, CV_16UC1, cv::Scalar(scene::kLabelGround));
+    previous(cv::Rect(0, 0, 1280, 400)).setTo(scene::kLabelNone);
+  }
+
+  struct Result {
+    std::vector<std::uint8_t> ground_superpixels, is_ground, in_voi;
+    std::vector<float> height;
+    cv::Mat labels;
+    double foot = 0;
+  };
+
+  Result run() const {
+    FrameContext ctx;
+    ctx.geometry = geometry;
+    ctx.disparity = &disparity;
+    ctx.points = &points;
+    GroundModel g;
+    g.d = 1.6;
+    g.complete_frame();
+    ctx.ground = g;
+    ctx.superpixels = superpixels;
+    ctx.superpixel_scale = 8;
+    ctx.superpixel_count = 45 * 80;
+    ctx.previous_labels = &previous;
+    Result r;
+    r.ground_superpixels = label_ground_points(ctx, GroundConfig{}, SceneVolume{});
+    r.is_ground = ctx.is_ground, r.in_voi = ctx.in_voi, r.height = ctx.height;
+    r.labels = cv::Mat::zeros(geometry.size, CV_16UC1);
+    cv::Mat loose;
+    paint_ground(ctx, r.ground_superpixels, GroundConfig{}, r.labels, loose);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (ctx.is_ground[i] == 0 && ctx.height[i] > 0.15f)
+        paint_point(r.labels, points[i].pixel, 2, std::uint16_t{3});
+    }
+    std::vector<scene::SceneObject> objects(1);
+    objects[0].id = 3;
+    objects[0].bbox[3] = 400;
+    extend_obstacle_feet(r.labels, disparity, objects);
+    drop_loose_ground(r.labels, loose);
+    r.foot = objects[0].bbox[3];
+    return r;
+  }
+
+  pipeline::RectifiedGeometry geometry;
+  cv::Mat disparity, superpixels, previous;
+  std::vector<fusion::SegmentationPoint> points;
+};
+
+TEST(ParallelPasses, GroundLabelsAndFeetAreTheSameOnOneThreadAndOnSeveral) {
+  const Frame frame;
+  Frame::Result one, several;
+  {
+    const Threads scope(1);
+    one = frame.run();
+  }
+  {
+    const Threads scope(4);
+    several = frame.run();
+  }
+  // The frame exercises every pass: ground and loose ground, the box and its foot.
+  ASSERT_GT(std::count(one.is_ground.begin(), one.is_ground.end(), 1), 10000);
+  ASSERT_GT(std::count(one.ground_superpixels.begin(), one.ground_superpixels.end(), 1), 100);
+  ASSERT_GT(cv::countNonZero(one.labels == 3), 10000);
+  ASSERT_GT(cv::countNonZero(one.labels == scene::kLabelGround), 100000);
+  ASSERT_GT(one.foot, 400);
+  EXPECT_EQ(one.ground_superpixels, several.ground_superpixels);
+  EXPECT_EQ(one.is_ground, several.is_ground);
+  EXPECT_EQ(one.in_voi, several.in_voi);
+  EXPECT_EQ(one.height, several.height);
+  EXPECT_EQ(cv::countNonZero(one.labels != several.labels), 0);
+  EXPECT_EQ(one.foot, several.foot);
+}
+
+}  // namespace
+}  // namespace sov::segmentation
