@@ -1,7 +1,8 @@
 // sov-bench: runs the daemon's pipeline (through the same replay path as `sovd replay`) on a
 // simulated walk, or on a given recording, and prints per-stage median/p95/max milliseconds, memory
 // and frames per second; with --window, a line every N frames shows whether time and memory stay
-// flat over a long walk. A benchmark, not a test: it asserts nothing.
+// flat over a long walk; a last line sums one stage (--stage, default segmentation) up against its
+// budget at the frame size. A benchmark, not a test: it asserts nothing.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
   p.add_option("--height", "H", "simulated height (default 720)");
   p.add_option("--keep", "DIR", "write the simulated recording to DIR (absent or empty) and keep it");
   p.add_option("--window", "N", "print time and memory every N frames (default 100)");
+  p.add_option(
+      "--stage", "NAME",
+      "the stage whose median and p95 at the frame size are summed up against its budget at the end\n"
+      "(default segmentation)");
+  p.add_option("--times", "FILE", "append every frame's stage times to FILE, lines `frame stage ms`");
   if (auto code = p.parse_or_exit_code(argc, argv)) return *code;
 
   auto number = [&](const char* flag, std::int64_t lo, std::int64_t hi, std::int64_t def) -> std::int64_t {
@@ -107,18 +113,30 @@ int main(int argc, char** argv) {
     rec = sim.out;
   }
 
+  const std::string report_stage = p.value("--stage").value_or("segmentation");
+  std::FILE* times = nullptr;
+  if (auto path = p.value("--times")) {
+    times = std::fopen(path->c_str(), "a");
+    if (times == nullptr) {
+      std::perror("sov-bench: --times");
+      return 1;
+    }
+  }
+  cv::Size frame_size;
   std::map<std::string, std::vector<double>> stage_ms;
   std::vector<std::string> order;
   std::vector<double> all_frame_ms;
   Window w;
   std::size_t frame = 0;
   std::printf("%-13s %12s %12s %10s %13s\n", "frames", "mean ms", "p95 ms", "RSS MiB", "model points");
-  auto observer = [&](const sov::pipeline::StereoFrame&, const sov::pipeline::PipelineOutput& out) {
+  auto observer = [&](const sov::pipeline::StereoFrame& in, const sov::pipeline::PipelineOutput& out) {
+    frame_size = in.left.size();
     double total = 0;
     for (const auto& [name, ms] : out.scene.stages_ms) {
       if (!stage_ms.count(name)) order.push_back(name);
       stage_ms[name].push_back(ms);
       total += ms;
+      if (times != nullptr) std::fprintf(times, "%zu %s %.4f\n", frame, name.c_str(), ms);
     }
     all_frame_ms.push_back(total);
     w.frame_ms.push_back(total);
@@ -138,6 +156,7 @@ int main(int argc, char** argv) {
   sov::replay::ReplayOptions options;
   options.recording = rec;
   auto summary = sov::replay::run_replay(options, observer);
+  if (times != nullptr) std::fclose(times);
   if (!temp.empty()) {
     std::error_code ec;
     fs::remove_all(temp, ec);
@@ -166,6 +185,23 @@ int main(int argc, char** argv) {
   const auto mem = sov::bench::read_process_memory();
   std::printf("%-12s %9.2f %9.2f\n", "all stages", percentile(all_frame_ms, 50),
               percentile(all_frame_ms, 95));
+  // The one stage's figures against its budget, in a line of their own (issue 4: segmentation at
+  // most 10 ms a frame at 1280x720 on 2 cores).
+  if (auto it = stage_ms.find(report_stage); it != stage_ms.end() && !it->second.empty()) {
+    double budget = 0;
+    std::uint64_t over = 0;
+    for (const auto& s : summary->stages) {
+      if (s.name == report_stage) budget = s.budget_ms;
+    }
+    for (double ms : it->second) over += ms > budget ? 1 : 0;
+    const double median = percentile(it->second, 50), p95 = percentile(it->second, 95);
+    std::printf("\n%s at %dx%d: median %.2f ms, p95 %.2f ms, budget %.1f ms: %s; %llu of %zu frames over\n",
+                report_stage.c_str(), frame_size.width, frame_size.height, median, p95, budget,
+                p95 <= budget      ? "within (p95)"
+                : median <= budget ? "median within, p95 over"
+                                   : "over",
+                static_cast<unsigned long long>(over), it->second.size());
+  }
   std::printf(
       "\nframes %zu; end to end %.2f fps (stages only), %.2f fps with PNG decoding; peak memory %.1f MiB\n\n",
       summary->frames, pipeline_s > 0 ? static_cast<double>(summary->frames) / pipeline_s : 0.0, summary->fps,
