@@ -47,7 +47,12 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
     float theta = 0, f = 0, l = 0;
   };
   const std::size_t n = points.size() + always.size();
-  std::vector<Polar> polar(n);
+  // The calling thread's buffer, kept from call to call: a new one of some MB a call costs its
+  // page faults (seen in the cold start's frames). The workers reach it through the reference
+  // (the thread_local's name in their code would be their own, empty one).
+  thread_local std::vector<Polar> buffer;
+  std::vector<Polar>& polar = buffer;
+  polar.assign(n, Polar{});
   parallel_chunks(Chunks(static_cast<int>(n), kMinPointsPerChunk), [&](int, int begin, int end) {
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
       const Eigen::Vector3f& X = i < points.size() ? points[i] : always[i - points.size()];

@@ -19,36 +19,41 @@ constexpr int kMinRowPairsPerChunk = 16;  // parallel_chunks.h
 
 /// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
 /// with a disparity, as the fused model would hold it at half resolution. Chunks of rows in
-/// parallel, each into its own list, joined in row order.
+/// parallel: each counts its points, then writes them at its offset, in row order, into `out`
+/// (which keeps its memory from frame to frame: no list of a chunk's own to allocate and copy).
 void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                            std::vector<fusion::SegmentationPoint>& out) {
-  out.clear();
   const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
+  const auto kept = [&](float d) { return d > 0 && !(fb / d < 0.3); };
   const Chunks chunks(disparity.rows / 2, kMinRowPairsPerChunk);
-  std::vector<std::vector<fusion::SegmentationPoint>> parts(static_cast<std::size_t>(chunks.count));
+  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
   parallel_chunks(chunks, [&](int chunk, int begin, int end) {
-    std::vector<fusion::SegmentationPoint>& part = parts[static_cast<std::size_t>(chunk)];
-    part.reserve(static_cast<std::size_t>(end - begin) * static_cast<std::size_t>(disparity.cols / 2));
+    std::size_t n = 0;
+    for (int v = 2 * begin; v < 2 * end; v += 2) {
+      const float* row = disparity.ptr<float>(v);
+      for (int u = 0; u + 1 < disparity.cols; u += 2) n += kept(row[u]) ? 1 : 0;
+    }
+    offset[static_cast<std::size_t>(chunk) + 1] = n;
+  });
+  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
+  out.resize(offset.back());
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::size_t k = offset[static_cast<std::size_t>(chunk)];
     for (int v = 2 * begin; v < 2 * end; v += 2) {
       const float* row = disparity.ptr<float>(v);
       for (int u = 0; u + 1 < disparity.cols; u += 2) {
         const float d = row[u];
-        if (!(d > 0)) continue;
+        if (!kept(d)) continue;
         const double z = fb / d;
-        if (z < 0.3) continue;
         fusion::SegmentationPoint p;
         p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
                                   static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
         p.confidence = 1;
         p.pixel = {u + 1, v + 1};
-        part.push_back(p);
+        out[k++] = p;
       }
     }
   });
-  std::size_t total = 0;
-  for (const auto& part : parts) total += part.size();
-  out.reserve(total);
-  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
 }
 
 }  // namespace
