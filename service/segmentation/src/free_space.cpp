@@ -52,6 +52,10 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
   // (the thread_local's name in their code would be their own, empty one).
   thread_local std::vector<Polar> buffer;
   std::vector<Polar>& polar = buffer;
+  if (polar.capacity() < n) {
+    polar.clear();
+    polar.reserve(n + n / 4);  // room for the next calls' few more points
+  }
   polar.assign(n, Polar{});
   parallel_chunks(Chunks(static_cast<int>(n), kMinPointsPerChunk), [&](int, int begin, int end) {
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {

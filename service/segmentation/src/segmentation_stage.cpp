@@ -36,6 +36,12 @@ void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGe
     offset[static_cast<std::size_t>(chunk) + 1] = n;
   });
   for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
+  if (out.capacity() < offset.back()) {
+    // Grown with room to spare, and without copying the old points (all rewritten below): the next
+    // cold frames, a little larger, then fit.
+    out.clear();
+    out.reserve(offset.back() + offset.back() / 4);
+  }
   out.resize(offset.back());
   parallel_chunks(chunks, [&](int chunk, int begin, int end) {
     std::size_t k = offset[static_cast<std::size_t>(chunk)];
