@@ -8,33 +8,58 @@
 #include "negative_obstacles.h"
 #include "object_feet.h"
 #include "obstacles.h"
+#include "parallel_chunks.h"
 #include "sov/scene/labels.h"
 #include "sov/segmentation/gravity.h"
 
 namespace sov::segmentation {
 namespace {
 
+constexpr int kMinRowPairsPerChunk = 16;  // parallel_chunks.h
+
 /// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
-/// with a disparity, as the fused model would hold it at half resolution.
+/// with a disparity, as the fused model would hold it at half resolution. Chunks of rows in
+/// parallel: each counts its points, then writes them at its offset, in row order, into `out`
+/// (which keeps its memory from frame to frame: no list of a chunk's own to allocate and copy).
 void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                            std::vector<fusion::SegmentationPoint>& out) {
-  out.clear();
   const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
-  for (int v = 0; v + 1 < disparity.rows; v += 2) {
-    const float* row = disparity.ptr<float>(v);
-    for (int u = 0; u + 1 < disparity.cols; u += 2) {
-      const float d = row[u];
-      if (!(d > 0)) continue;
-      const double z = fb / d;
-      if (z < 0.3) continue;
-      fusion::SegmentationPoint p;
-      p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
-                                static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
-      p.confidence = 1;
-      p.pixel = {u + 1, v + 1};
-      out.push_back(p);
+  const auto kept = [&](float d) { return d > 0 && !(fb / d < 0.3); };
+  const Chunks chunks(disparity.rows / 2, kMinRowPairsPerChunk);
+  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::size_t n = 0;
+    for (int v = 2 * begin; v < 2 * end; v += 2) {
+      const float* row = disparity.ptr<float>(v);
+      for (int u = 0; u + 1 < disparity.cols; u += 2) n += kept(row[u]) ? 1 : 0;
     }
+    offset[static_cast<std::size_t>(chunk) + 1] = n;
+  });
+  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
+  if (out.capacity() < offset.back()) {
+    // Grown with room to spare, and without copying the old points (all rewritten below): the next
+    // cold frames, a little larger, then fit.
+    out.clear();
+    out.reserve(offset.back() + offset.back() / 4);
   }
+  out.resize(offset.back());
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::size_t k = offset[static_cast<std::size_t>(chunk)];
+    for (int v = 2 * begin; v < 2 * end; v += 2) {
+      const float* row = disparity.ptr<float>(v);
+      for (int u = 0; u + 1 < disparity.cols; u += 2) {
+        const float d = row[u];
+        if (!kept(d)) continue;
+        const double z = fb / d;
+        fusion::SegmentationPoint p;
+        p.p_cam = Eigen::Vector3f(static_cast<float>((u + 1.0 - g.cx) * inv_f * z),
+                                  static_cast<float>((v + 1.0 - g.cy) * inv_f * z), static_cast<float>(z));
+        p.confidence = 1;
+        p.pixel = {u + 1, v + 1};
+        out[k++] = p;
+      }
+    }
+  });
 }
 
 }  // namespace
@@ -156,7 +181,9 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   drop_loose_ground(out.labels, loose_ground);  // after the feet: they walk over the loose ground
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();
-  for (std::uint8_t gnd : ctx.is_ground) out.ground_points += gnd;
+  std::size_t ground_points = 0;  // a local sum: the compiler vectorises it
+  for (std::uint8_t gnd : ctx.is_ground) ground_points += gnd;
+  out.ground_points = ground_points;
   m.previous_labels = out.labels;
   return out;
 }
