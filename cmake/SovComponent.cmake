@@ -34,6 +34,35 @@ function(sov_add_executable name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   sov_target_defaults(${name})
+  sov_write_emulated_launcher(${name})
+endfunction()
+
+# The folder the tests start programs from (SOV_BIN_DIR): bin/ natively; in a cross build with an
+# emulator, emulated-bin/, where each program has a launcher that runs bin/<name> under
+# CMAKE_CROSSCOMPILING_EMULATOR. A test's child processes then run as they do on the target without
+# a binfmt_misc handler for the target's binaries (containers and CI machines rarely have one).
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set(SOV_TEST_BIN_DIR "${CMAKE_BINARY_DIR}/emulated-bin")
+else()
+  set(SOV_TEST_BIN_DIR "${CMAKE_BINARY_DIR}/bin")
+endif()
+
+# sov_write_emulated_launcher(NAME): in a cross build with an emulator, writes emulated-bin/NAME, a
+# shell script that execs the emulator on bin/NAME with the same arguments. exec keeps the process:
+# its pid, its signals, its exit status and its file descriptors are the program's own.
+function(sov_write_emulated_launcher name)
+  if(NOT SOV_TEST_BIN_DIR STREQUAL "${CMAKE_BINARY_DIR}/emulated-bin")
+    return()
+  endif()
+  set(words "")
+  foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR ITEMS "${CMAKE_BINARY_DIR}/bin/${name}")
+    string(REPLACE "'" "'\\''" word "${word}")
+    string(APPEND words "'${word}' ")
+  endforeach()
+  set(launcher "${SOV_TEST_BIN_DIR}/${name}")
+  file(CONFIGURE OUTPUT "${launcher}" CONTENT "#!/bin/sh\n# Runs the aarch64 program ${name} under emulation (cmake/SovComponent.cmake).\nexec ${words}\"$@\"\n" @ONLY)
+  file(CHMOD "${launcher}" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                       WORLD_READ WORLD_EXECUTE)
 endfunction()
 
 # sov_add_test(NAME SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s]): a GoogleTest binary under CTest.
@@ -47,7 +76,7 @@ function(sov_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     SOV_SHARED_DATA_DIR="${SOV_SHARED_DATA_DIR}"
-    SOV_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    SOV_BIN_DIR="${SOV_TEST_BIN_DIR}"
     SOV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   sov_target_defaults(${name})

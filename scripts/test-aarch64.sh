@@ -3,10 +3,9 @@
 # runs each test binary, and gtest discovery lists its tests, through CMAKE_CROSSCOMPILING_EMULATOR.
 # Usage: scripts/test-aarch64.sh [CTEST_ARGS...]
 #
-# Without binfmt_misc (no qemu-aarch64 handler registered, as in most containers) a test binary's
-# child processes, which are aarch64 programs of bin/ (sov-sim, sovd, sov-belt-sim, the sov-eval-*
-# tools), cannot be executed by the host's shell: the suites that spawn them are left out then.
-# docs/aarch64.md lists them and says why.
+# The tests that start programs (sov-sim, sovd, sov-belt-sim, the sov-eval-* tools) start them from
+# build/aarch64/emulated-bin/, launchers that run bin/<name> under the same emulator
+# (cmake/SovComponent.cmake), so no binfmt_misc handler is needed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup-aarch64.sh
@@ -18,12 +17,6 @@ jobs=$(nproc)
 start=$(date +%s)
 cmake --preset aarch64 "${launcher[@]}" >/dev/null
 
-# The suites (Suite) and single tests (Suite.Test) that start programs of bin/ (see above).
-spawning=(SimCli SimRecording SimScenarios SovdReplay SovdReplayBadRecording SovdReplayKitti
-          SovdReplayReconstruction SovDataset SovEvalScene SovEvalFootprint SovEvalTrajectory
-          AudioSpatial BeltEndToEnd BeltSimCli BeltSimPty BeltSimWithSerialTransport SerialBeltSimTest
-          SovdRun ImuSimCli FieldCheck.CommandJudgesARotatedRigRecording
-          StereoCalibrationRefusal.TooFewUsableViewsIsRefusedSayingWhatToAdd)
 # The suites whose emulated run takes minutes a test (docs/aarch64.md, "Left out"): they solve
 # calibrations over hundreds of simulated board views or walk the fusion over a long recording. They
 # run natively in scripts/test.sh; SOV_AARCH64_ALL=1 runs them here too.
@@ -34,13 +27,6 @@ slow=(StereoCalibration StereoCalibrationSeeds CalibImuSim CalibImuSimHolds Fusi
       AravisFakeCameraTest)
 leave_out=()
 [[ ${SOV_AARCH64_ALL:-0} == 1 ]] || leave_out+=("${slow[@]}")
-targets=()
-if [[ ! -e /proc/sys/fs/binfmt_misc/qemu-aarch64 ]]; then
-  leave_out+=("${spawning[@]}")
-  echo "test-aarch64: no binfmt_misc handler for aarch64: leaving out the suites ${spawning[*]}"
-  # Nothing runs the programs then: only the test binaries (tests/<name>) are built.
-  mapfile -t targets < <(sed -n 's/^build \(tests\/[^/: ]*\): CXX_EXECUTABLE_LINKER.*/\1/p' build/aarch64/build.ninja)
-fi
 exclude=()
 if ((${#leave_out[@]} > 0)); then
   # CTest names: Suite.Test, or Prefix/Suite.Test/Param for parameterised tests.
@@ -51,7 +37,7 @@ if ((${#leave_out[@]} > 0)); then
   exclude=(-E "(^|/)($(IFS='|'; echo "${patterns[*]}"))")
   echo "test-aarch64: left out: ${leave_out[*]}"
 fi
-cmake --build --preset aarch64 -j "$jobs" ${targets[@]+--target "${targets[@]}"}
+cmake --build --preset aarch64 -j "$jobs"
 built=$(date +%s)
 status=0
 ctest --preset aarch64 -j "$jobs" --no-tests=error "${exclude[@]}" "$@" || status=$?
