@@ -14,13 +14,16 @@ namespace sov::supervisor {
 NotifySocket::NotifySocket() {
   const char* env = std::getenv("NOTIFY_SOCKET");
   if (env == nullptr) return;
-  std::string address = env;
+  const std::string_view address = env;
   // As sd_notify: an absolute path, or '@' for the abstract namespace; anything else is not ours.
   if (address.size() < 2 || (address[0] != '/' && address[0] != '@')) return;
-  if (address.size() >= sizeof(sockaddr_un{}.sun_path)) return;
-  if (address[0] == '@') address[0] = '\0';
+  if (address.size() >= sizeof addr_.sun_path) return;
+  addr_.sun_family = AF_UNIX;
+  std::memcpy(addr_.sun_path, address.data(), address.size());
+  if (address[0] == '@') addr_.sun_path[0] = '\0';  // abstract: the length ends the name, no NUL
+  addr_len_ =
+      static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + address.size() + (address[0] == '@' ? 0 : 1));
   fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd_ >= 0) address_ = std::move(address);
 }
 
 NotifySocket::~NotifySocket() {
@@ -29,14 +32,9 @@ NotifySocket::~NotifySocket() {
 
 NotifySocket::Send NotifySocket::send(std::string_view text) {
   if (fd_ < 0) return Send::kNoSocket;
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  std::memcpy(addr.sun_path, address_.data(), address_.size());
-  const auto length = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + address_.size() +
-                                             (address_[0] == '\0' ? 0 : 1));
   for (;;) {
     const ssize_t n = ::sendto(fd_, text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
-                               reinterpret_cast<sockaddr*>(&addr), length);
+                               reinterpret_cast<const sockaddr*>(&addr_), addr_len_);
     if (n >= 0) return Send::kSent;
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS) return Send::kBusy;

@@ -8,6 +8,9 @@
 // from its supervisor loop, which must go on watching the threads whatever systemd does, so the
 // messages go out with MSG_DONTWAIT here and a full queue is reported as busy.
 
+#include <sys/socket.h>
+#include <sys/un.h>
+
 #include <string>
 #include <string_view>
 
@@ -32,7 +35,8 @@ class NotifySocket {
 
  private:
   int fd_ = -1;
-  std::string address_;  // sun_path bytes; a leading NUL for an abstract name
+  sockaddr_un addr_{};  // the NOTIFY_SOCKET address, built once
+  socklen_t addr_len_ = 0;
   std::string last_error_;
 };
 
