@@ -11,3 +11,5 @@ sov_add_test(object_feet_test SOURCES object_feet_test.cpp DEPS sov_segmentation
 target_include_directories(object_feet_test PRIVATE ${CMAKE_SOURCE_DIR}/service/segmentation/src)
 sov_add_test(parallel_passes_test SOURCES parallel_passes_test.cpp DEPS sov_segmentation)
 target_include_directories(parallel_passes_test PRIVATE ${CMAKE_SOURCE_DIR}/service/segmentation/src)
+sov_add_test(object_tracker_test SOURCES object_tracker_test.cpp DEPS sov_segmentation)
+target_include_directories(object_tracker_test PRIVATE ${CMAKE_SOURCE_DIR}/service/segmentation/src)

@@ -20,7 +20,28 @@ ObjectBox moved_box(const ObjectBox& b, const Eigen::Isometry3d& T) {
   return {c - half, c + half};
 }
 
+Eigen::Vector3f centre_of(const ObjectBox& b) {
+  return 0.5f * (b.lo + b.hi);
+}
+float volume_of(const ObjectBox& b) {
+  return (b.hi - b.lo).cwiseMax(0.0f).prod();
+}
+
+/// The volume of the intersection of two boxes.
+float intersection_volume(const ObjectBox& a, const ObjectBox& b) {
+  return (a.hi.cwiseMin(b.hi) - a.lo.cwiseMax(b.lo)).cwiseMax(0.0f).prod();
+}
+
 }  // namespace
+
+float box_corner_distance(const ObjectBox& a, const ObjectBox& b) {
+  return 0.5f * ((a.lo - b.lo).norm() + (a.hi - b.hi).norm());
+}
+
+bool is_partial_view(const ObjectBox& part, const ObjectBox& whole, float max_volume_share) {
+  const float v = volume_of(part);
+  return v < max_volume_share * volume_of(whole) && 2.0f * intersection_volume(part, whole) >= v;
+}
 
 float box_iou_3d(const ObjectBox& a, const ObjectBox& b) {
   const Eigen::Vector3f lo = a.lo.cwiseMax(b.lo), hi = a.hi.cwiseMin(b.hi);
@@ -67,8 +88,8 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
         continue;
       }
       if (by_overlap) continue;
-      const float dist = (0.5f * (b.lo + b.hi) - track_centre).norm();
-      if (dist < reach && dist < best_dist) {
+      const float dist = box_corner_distance(b, tracks_[t].box);
+      if ((centre_of(b) - track_centre).norm() < reach && dist < best_dist) {
         best_dist = dist;
         geometric[t] = static_cast<int>(k);
       }
@@ -80,7 +101,8 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
   // points carry none).
   const auto carries_labels = [&](const TrackCandidate& c) {
     return c.previous_id > 0 &&
-           static_cast<float>(c.previous_votes) >= config_.id_vote * static_cast<float>(c.points);
+           static_cast<float>(c.previous_votes) >=
+               config_.id_vote * static_cast<float>(std::max(c.carried, c.previous_votes));
   };
   std::vector<std::size_t> by_votes = order;
   std::stable_sort(by_votes.begin(), by_votes.end(), [&](std::size_t a, std::size_t b) {
@@ -128,11 +150,11 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
         continue;
       }
       if (by_overlap) continue;
-      const float dist = (centre - 0.5f * (tracks_[t].box.lo + tracks_[t].box.hi)).norm();
+      const float dist = box_corner_distance(b, tracks_[t].box);
       // The longer unseen, the less certain where it is.
       const float reach =
           config_.track_match_distance_m * (1.0f + kReachGrowthPerMissedFrame * tracks_[t].missed);
-      if (dist < reach && dist < best_dist) {
+      if ((centre - centre_of(tracks_[t].box)).norm() < reach && dist < best_dist) {
         best_dist = dist;
         best = static_cast<int>(t);
       }
@@ -145,16 +167,29 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
   // 3. New ids; then this frame's objects, with the recently missed ones kept for a while.
   std::vector<Track> next;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    Track track{out[k], candidates[k].box, 0, candidates[k].wall, Eigen::Vector3f::Zero()};
+    Track track;
+    track.id = out[k];
+    track.box = candidates[k].box;
+    track.wall = candidates[k].wall;
     if (out[k] == 0) {
       track.id = out[k] = ids.next();
     } else {
       for (std::size_t t = 0; t < tracks_.size(); ++t) {
-        if (tracks_[t].id != out[k] || tracks_[t].missed != 0) continue;
-        const Eigen::Vector3f step = 0.5f * (track.box.lo + track.box.hi) - moved_centre[t];
-        track.velocity = 0.5f * (tracks_[t].velocity + step);
-        if (track.velocity.norm() > kMaxSpeedPerFrame_m)
-          track.velocity *= kMaxSpeedPerFrame_m / track.velocity.norm();
+        if (tracks_[t].id != out[k]) continue;
+        // A part of the object (the legs of a person walking behind another, a fragment left when
+        // a merged cluster splits) keeps the object's own box and motion for a while: its box
+        // would put the object where it is not, and its centre's step is no motion.
+        if (tracks_[t].partial_views < config_.track_max_partial_frames &&
+            is_partial_view(candidates[k].box, tracks_[t].box, config_.track_partial_volume_share)) {
+          track.box = tracks_[t].box;
+          track.velocity = tracks_[t].velocity;
+          track.partial_views = tracks_[t].partial_views + 1;
+        } else if (tracks_[t].missed == 0) {
+          const Eigen::Vector3f step = centre_of(track.box) - moved_centre[t];
+          track.velocity = 0.5f * (tracks_[t].velocity + step);
+          if (track.velocity.norm() > kMaxSpeedPerFrame_m)
+            track.velocity *= kMaxSpeedPerFrame_m / track.velocity.norm();
+        }
         break;
       }
     }

@@ -16,11 +16,18 @@
 namespace sov::segmentation {
 namespace {
 
+/// Whether a point was in the previous frame's label image (it existed and was in view): only
+/// those can carry a previous label.
+bool in_previous_image(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
+  return previous != nullptr && !previous->empty() && p.pixel_prev.x >= 0 && p.pixel_prev.y >= 0 &&
+         static_cast<int>(p.pixel_prev.x + 0.5f) < previous->cols &&
+         static_cast<int>(p.pixel_prev.y + 0.5f) < previous->rows;
+}
+
 /// The previous object label a point carried (its label at pixel_prev), 0 none.
 int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
-  if (previous == nullptr || previous->empty() || p.pixel_prev.x < 0 || p.pixel_prev.y < 0) return 0;
+  if (!in_previous_image(previous, p)) return 0;
   const int u = static_cast<int>(p.pixel_prev.x + 0.5f), v = static_cast<int>(p.pixel_prev.y + 0.5f);
-  if (u >= previous->cols || v >= previous->rows) return 0;
   const std::uint16_t label = previous->at<std::uint16_t>(v, u);
   return label == scene::kLabelGround ? 0 : label;
 }
@@ -190,6 +197,9 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);
+    c.carried = static_cast<int>(std::count_if(members[r].begin(), members[r].end(), [&](int i) {
+      return in_previous_image(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+    }));
     c.box = box_of(o);
     c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);

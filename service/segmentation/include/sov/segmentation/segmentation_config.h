@@ -154,7 +154,9 @@ struct ObstacleConfig {
   float wall_inlier_m = 0.10f;
   /// Dynamic when at least this share of the object's points are dynamic.
   float dynamic_share = 0.3f;
-  /// An object keeps the previous id most of its points had when at least this share had one.
+  /// An object keeps the previous id most of its points had when at least this share of its
+  /// points that were in the previous frame's label image had it (a person's points are mostly
+  /// re-created every frame: they carry no label and do not count).
   float id_vote = 0.3f;
   /// Otherwise it takes the id of a previous object (moved by the camera's motion) whose 3-D box
   /// overlaps its box or whose centre is within this (m; a fifth more for every frame it went
@@ -162,6 +164,15 @@ struct ObstacleConfig {
   float track_match_distance_m = 0.5f;
   /// Frames an object may go undetected and still give its id back when it is found again.
   int track_max_missed_frames = 8;
+  /// A region that takes an object's id but whose 3-D box is less than this share of the object's
+  /// (moved) box and lies mostly inside it is a part of it: the legs of a person passing behind
+  /// another, a fragment left when a merged cluster splits. The object keeps its own box and motion
+  /// (for the geometric match of the next frames) for up to track_max_partial_frames frames in a
+  /// row; after that the part is what there is of it.
+  /// (On development seed 31 of people_crossing the legs of the one behind, 0.55 x 0.24 x 0.60 m,
+  /// were 0.22 of its box.)
+  float track_partial_volume_share = 0.33f;
+  int track_max_partial_frames = 8;
 };
 
 struct FreeSpaceConfig {
