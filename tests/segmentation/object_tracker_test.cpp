@@ -1,6 +1,6 @@
 // The object tracker on constructed candidates: the vote over the points that carried a label,
-// the geometric match that weighs the boxes' sizes, and a part of an object that keeps the
-// object's box.
+// the geometric match that weighs the boxes' sizes, a part of an object that keeps the object's
+// box, and an object that keeps its box through a merge with a neighbour.
 
 #include "object_tracker.h"
 
@@ -21,6 +21,14 @@ TrackCandidate candidate(const ObjectBox& b, int points, bool wall = false) {
   c.box = b;
   c.wall = wall;
   return c;
+}
+
+/// `happens` holds with the default configuration and not with `without` (the behaviour turned
+/// off): the behaviour is what makes the difference.
+template <class Run>
+void expect_only_by_default(const Run& happens, const ObstacleConfig& without) {
+  EXPECT_TRUE(happens(ObstacleConfig{}));
+  EXPECT_FALSE(happens(without));
 }
 
 TEST(ObjectTracker, TheVoteCountsOnlyThePointsThatCouldCarryALabel) {
@@ -91,11 +99,95 @@ TEST(ObjectTracker, APartOfAnObjectKeepsTheObjectsBoxForItsReturn) {
     return tracker.assign({back}, kStill, ids).at(0) == id;
   };
   EXPECT_TRUE(is_partial_view(legs.box, person.box, ObstacleConfig{}.track_partial_volume_share));
-  EXPECT_TRUE(run(ObstacleConfig{}));
   // With no frame of a part allowed, the legs become the object, and the person a new one.
   ObstacleConfig no_parts;
   no_parts.track_max_partial_frames = 0;
-  EXPECT_FALSE(run(no_parts));
+  expect_only_by_default(run, no_parts);
+}
+
+TEST(ObjectTracker, AnObjectComingBackIntoViewAStripAtATimeIsMatchedByItsStrips) {
+  // A wall turned out of view for three frames comes back a narrow strip at first (far nearer its
+  // foot than its centre), then a wider one that carries too few of the strip's labels to vote:
+  // both are parts of the wall's box, which the wall keeps while only its parts are seen.
+  ObjectTracker tracker{ObstacleConfig{}};
+  IdAllocator ids;
+  const TrackCandidate wall = candidate(box(2.2f, -1.6f, 1.6f, 2.7f, 0.8f, 3.7f), 20000);
+  const int id = tracker.assign({wall}, kStill, ids).at(0);
+  for (int k = 0; k < 3; ++k) (void)tracker.assign({}, kStill, ids);
+  TrackCandidate strip = candidate(box(2.32f, -0.83f, 2.73f, 2.42f, 0.73f, 3.63f), 100);
+  strip.carried = 100;
+  EXPECT_EQ(tracker.assign({strip}, kStill, ids).at(0), id);
+  TrackCandidate wider = candidate(box(2.255f, -1.1f, 2.725f, 2.365f, 0.68f, 3.855f), 500);
+  wider.carried = 500;
+  wider.previous_id = id;
+  wider.previous_votes = 96;
+  // Neither near enough (centres 0.68 m apart) nor overlapping enough by IoU.
+  EXPECT_LT(box_iou_3d(wider.box, wall.box), 0.1f);
+  EXPECT_TRUE(is_partial_view(wider.box, wall.box, ObstacleConfig{}.track_partial_volume_share));
+  EXPECT_EQ(tracker.assign({wider}, kStill, ids).at(0), id);
+}
+
+TEST(ObjectTracker, AnObjectThatMergedWithANeighbourGetsItsIdBackWhenTheRegionSplits) {
+  // A branch, seen alone for two frames, joins the top of its trunk for two: the region carries the
+  // branch's labels and takes its id. Then it splits: the trunk's part carries more of them (it
+  // is larger) but the branch's part is where the branch was, and the branch keeps its id.
+  const TrackCandidate branch = candidate(box(1.35f, -0.83f, 4.61f, 2.05f, -0.67f, 4.89f), 390);
+  TrackCandidate merged = candidate(box(1.35f, -1.41f, 4.66f, 2.45f, -0.67f, 4.92f), 1400);
+  TrackCandidate branch_part = candidate(box(1.2f, -0.8f, 4.6f, 1.8f, -0.64f, 4.9f), 213);
+  TrackCandidate trunk_part = candidate(box(1.72f, -1.41f, 4.57f, 2.45f, -0.13f, 4.83f), 1915);
+  const auto run = [&](const ObstacleConfig& config) {
+    ObjectTracker tracker{config};
+    IdAllocator ids;
+    const int id = tracker.assign({branch}, kStill, ids).at(0);
+    TrackCandidate again = branch;
+    again.previous_id = id;
+    again.carried = again.previous_votes = 300;
+    EXPECT_EQ(tracker.assign({again}, kStill, ids).at(0), id);
+    merged.previous_id = branch_part.previous_id = trunk_part.previous_id = id;
+    merged.carried = 1350;
+    merged.previous_votes = 900;
+    EXPECT_EQ(tracker.assign({merged}, kStill, ids).at(0), id);
+    EXPECT_EQ(tracker.assign({merged}, kStill, ids).at(0), id);
+    branch_part.carried = 178;
+    branch_part.previous_votes = 175;
+    trunk_part.carried = 1868;
+    trunk_part.previous_votes = 1117;
+    const auto split = tracker.assign({trunk_part, branch_part}, kStill, ids);
+    EXPECT_NE(split[0], split[1]);
+    return split[1] == id;
+  };
+  EXPECT_TRUE(is_partial_view(branch.box, merged.box, ObstacleConfig{}.track_partial_volume_share));
+  // An object that keeps no box through a merge is the merged region: its larger part takes the id.
+  ObstacleConfig no_merges;
+  no_merges.track_min_whole_frames = 1000;
+  expect_only_by_default(run, no_merges);
+}
+
+TEST(ObjectTracker, ATrackOfOneFrameKeepsNoBoxThroughAMerge) {
+  // A fragment of a person, tracked for one frame; the person, re-created (no labels), around it
+  // takes its id. The person is the object now: next frame the person's region, with most of the
+  // labels, keeps the id, not a crumb left where the fragment was.
+  const TrackCandidate fragment = candidate(box(-0.1f, -0.7f, 3.9f, 0.12f, -0.55f, 4.3f), 67);
+  const TrackCandidate person = candidate(box(-0.35f, -0.95f, 3.9f, 0.2f, 0.63f, 4.4f), 4700);
+  TrackCandidate crumb = candidate(box(-0.08f, -0.68f, 3.92f, 0.1f, -0.57f, 4.25f), 80);
+  const auto person_keeps_it = [&](const ObstacleConfig& config) {
+    ObjectTracker tracker{config};
+    IdAllocator ids;
+    const int id = tracker.assign({fragment}, kStill, ids).at(0);
+    EXPECT_EQ(tracker.assign({person}, kStill, ids).at(0), id);
+    TrackCandidate person_again = person;
+    person_again.previous_id = crumb.previous_id = id;
+    person_again.carried = 1300;
+    person_again.previous_votes = 1200;
+    crumb.carried = crumb.previous_votes = 10;
+    const auto next = tracker.assign({person_again, crumb}, kStill, ids);
+    EXPECT_NE(next[0], next[1]);
+    return next[0] == id;
+  };
+  // Were one frame enough, the fragment's box would be the object's, and the crumb its heir.
+  ObstacleConfig one_frame;
+  one_frame.track_min_whole_frames = 1;
+  expect_only_by_default(person_keeps_it, one_frame);
 }
 
 TEST(ObjectTracker, APartIsSmallAndMostlyInside) {

@@ -63,6 +63,14 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     track.box.lo += track.velocity;
     track.box.hi += track.velocity;
   }
+  // The 3-D IoU, but an object that keeps its box for its parts overlaps each part enough: a wall
+  // coming back into view a strip at a time is that wall.
+  const auto overlap = [&](const ObjectBox& b, const Track& track) {
+    const float iou = box_iou_3d(b, track.box);
+    return track.partial_views > 0 && is_partial_view(b, track.box, config_.track_partial_volume_share)
+               ? std::max(iou, kMinTrackIou)
+               : iou;
+  };
   std::vector<int> out(candidates.size(), 0);
   std::vector<std::uint8_t> track_used(tracks_.size(), 0);
   std::vector<std::size_t> order(candidates.size());
@@ -80,7 +88,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       if (candidates[k].wall != tracks_[t].wall) continue;
       const ObjectBox& b = candidates[k].box;
-      const float iou = box_iou_3d(b, tracks_[t].box);
+      const float iou = overlap(b, tracks_[t]);
       if (iou >= best_iou) {
         best_iou = iou;
         geometric[t] = static_cast<int>(k);
@@ -104,10 +112,20 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
            static_cast<float>(c.previous_votes) >=
                config_.id_vote * static_cast<float>(std::max(c.carried, c.previous_votes));
   };
+  // Of the regions carrying an object's labels (a cluster that split), the one with most votes
+  // takes its id; the one nearest the object's box when the object kept its box through a merge
+  // (the branch that joined the trunk's top for two frames is the branch, not the trunk).
+  std::vector<float> vote_rank(candidates.size(), 0.0f);
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    vote_rank[k] = static_cast<float>(candidates[k].previous_votes);
+    for (const Track& track : tracks_) {
+      if (track.id == candidates[k].previous_id && track.merged_views > 0)
+        vote_rank[k] = -box_corner_distance(candidates[k].box, track.box);
+    }
+  }
   std::vector<std::size_t> by_votes = order;
-  std::stable_sort(by_votes.begin(), by_votes.end(), [&](std::size_t a, std::size_t b) {
-    return candidates[a].previous_votes > candidates[b].previous_votes;
-  });
+  std::stable_sort(by_votes.begin(), by_votes.end(),
+                   [&](std::size_t a, std::size_t b) { return vote_rank[a] > vote_rank[b]; });
   for (std::size_t k : by_votes) {
     const TrackCandidate& c = candidates[k];
     if (!carries_labels(c)) continue;
@@ -135,7 +153,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     bool by_overlap = false;
     for (std::size_t t = 0; t < tracks_.size(); ++t) {
       if (track_used[t] != 0) continue;
-      const float iou = box_iou_3d(b, tracks_[t].box);
+      const float iou = overlap(b, tracks_[t]);
       // The other kind only by a large overlap: an object whose class flips (two people side by
       // side, merged, fit a plane like a wall) is still the same object.
       if (tracks_[t].wall != candidates[k].wall) {
@@ -179,12 +197,24 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
         // A part of the object (the legs of a person walking behind another, a fragment left when
         // a merged cluster splits) keeps the object's own box and motion for a while: its box
         // would put the object where it is not, and its centre's step is no motion.
-        if (tracks_[t].partial_views < config_.track_max_partial_frames &&
-            is_partial_view(candidates[k].box, tracks_[t].box, config_.track_partial_volume_share)) {
-          track.box = tracks_[t].box;
-          track.velocity = tracks_[t].velocity;
-          track.partial_views = tracks_[t].partial_views + 1;
-        } else if (tracks_[t].missed == 0) {
+        const Track& prev = tracks_[t];
+        const bool may_keep_box = prev.partial_views + prev.merged_views < config_.track_max_partial_frames;
+        // Likewise an object seen whole for a few frames that merged with a neighbour (the region
+        // holds it as a part) keeps its box, for the region's split.
+        const float share = config_.track_partial_volume_share;
+        const bool merge = may_keep_box && prev.whole_views >= config_.track_min_whole_frames &&
+                           is_partial_view(prev.box, candidates[k].box, share);
+        const bool part = may_keep_box && !merge && is_partial_view(candidates[k].box, prev.box, share);
+        if (merge || part) {
+          track.box = prev.box;
+          track.velocity = prev.velocity;
+          track.whole_views = prev.whole_views;
+          track.merged_views = merge ? prev.merged_views + 1 : 0;
+          track.partial_views = part ? prev.partial_views + 1 : 0;
+        } else {
+          track.whole_views = prev.whole_views + 1;
+        }
+        if (track.partial_views + track.merged_views == 0 && prev.missed == 0) {
           const Eigen::Vector3f step = centre_of(track.box) - moved_centre[t];
           track.velocity = 0.5f * (tracks_[t].velocity + step);
           if (track.velocity.norm() > kMaxSpeedPerFrame_m)

@@ -8,7 +8,9 @@
 // points are re-created every frame and carry no previous label), or of the other kind whose box
 // overlaps it by a 3-D IoU of at least 0.3 (a class that flips for a frame: two people side by side,
 // merged, fit a plane like a wall); otherwise a new id. A region that is only a part of the object
-// whose id it takes leaves the object its box for a while (is_partial_view).
+// whose id it takes leaves the object its box for a while (is_partial_view), and so does one that
+// holds the object as such a part (a merge with a neighbour): when it splits, the part nearest the
+// object's box takes its id.
 
 #include <vector>
 
@@ -49,6 +51,8 @@ class ObjectTracker {
     /// Its own motion a frame in the camera frame (a person crossing), smoothed.
     Eigen::Vector3f velocity = Eigen::Vector3f::Zero();
     int partial_views = 0;  ///< frames in a row it was matched only by a part of it (box kept)
+    int merged_views = 0;   ///< frames in a row it was matched by a region holding it (box kept)
+    int whole_views = 1;    ///< frames it was matched by a region of its own size
   };
   ObstacleConfig config_;
   std::vector<Track> tracks_;

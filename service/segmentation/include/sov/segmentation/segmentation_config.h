@@ -173,6 +173,11 @@ struct ObstacleConfig {
   /// were 0.22 of its box.)
   float track_partial_volume_share = 0.33f;
   int track_max_partial_frames = 8;
+  /// Likewise an object seen whole in at least track_min_whole_frames frames that merges with a
+  /// neighbour into a region holding it as such a part keeps its box (for up to
+  /// track_max_partial_frames frames), and when the region splits the part nearest that box takes
+  /// its id: a branch that joined the top of its trunk. (Not a track of one frame: a fragment's box.)
+  int track_min_whole_frames = 2;
 };
 
 struct FreeSpaceConfig {
