@@ -350,7 +350,10 @@ int main(int argc, char** argv) {
     const eval::FrameMatch nm = eval::match_detections(truth_negatives, neg_dets, negative_rule);
     negatives.add(truth_negatives, nm, min_pixels);
 
-    double true_depth = 0;
+    // The free direction's true depths along our azimuth and the true best directions: with the
+    // issue's blockers (the headline free_space.success) and with every pit blocking.
+    double true_depth = 0, true_depth_hazards = 0;
+    std::optional<scene::FreeSpace> truth_hazards;
     if (setup) {
       const sim::SceneSnapshot snapshot = setup->scene.at(sim::sim_time_s(ours.t));
       const Eigen::Isometry3d& T_world_cam0 = gt_poses[lf.index].T_world_cam0;
@@ -365,7 +368,6 @@ int main(int argc, char** argv) {
             "--scenario/--seed do not reproduce REC's ground truth (gt/poses.csv, gt/objects.jsonl line " +
             std::to_string(lf.index + 1) + ")");
       }
-      double true_depth_hazards = 0;
       if (ours.free_space) {
         true_depth =
             sim::true_corridor_depth(snapshot, T_world_cam0, ours.free_space->azimuth_deg, kCorridorWidthM);
@@ -374,8 +376,8 @@ int main(int argc, char** argv) {
       }
       sim::FreeSpaceOptions hazards;
       hazards.min_pit_depth_m = kMinNegativeDepthM;
-      free_space.add(ours.free_space, sim::true_free_space(snapshot, T_world_cam0, {}, hazards),
-                     true_depth_hazards);
+      truth_hazards = sim::true_free_space(snapshot, T_world_cam0, {}, hazards);
+      free_space.add(ours.free_space, truth_hazards, true_depth_hazards);
       free_space_all_pits.add(ours.free_space, gt.free_space, true_depth);
     }
     for (const auto& [stage, ms] : ours.stages_ms) {
@@ -391,11 +393,19 @@ int main(int argc, char** argv) {
       }
       if (frame_iou) std::printf(" ground iou %.4f", frame_iou->iou());
       if (setup) {
-        std::printf(" free space %s",
-                    eval::free_space_success(ours.free_space, gt.free_space, true_depth) ? "ok" : "failed");
+        // First as free_space.success scores it (pits deeper than 0.2 m block), then as
+        // free_space.success_all_pits (every pit blocks, gt/objects.jsonl's free_space).
+        std::printf(
+            " free space %s",
+            eval::free_space_success(ours.free_space, truth_hazards, true_depth_hazards) ? "ok" : "failed");
         if (ours.free_space)
           std::printf(" (ours %.1f deg %.2f m, true depth there %.2f m)", ours.free_space->azimuth_deg,
-                      ours.free_space->depth_m, true_depth);
+                      ours.free_space->depth_m, true_depth_hazards);
+        if (truth_hazards)
+          std::printf(" (gt %.1f deg %.2f m)", truth_hazards->azimuth_deg, truth_hazards->depth_m);
+        std::printf(" all pits %s",
+                    eval::free_space_success(ours.free_space, gt.free_space, true_depth) ? "ok" : "failed");
+        if (ours.free_space) std::printf(" (true depth there %.2f m)", true_depth);
         if (gt.free_space)
           std::printf(" (gt %.1f deg %.2f m)", gt.free_space->azimuth_deg, gt.free_space->depth_m);
       }

@@ -152,6 +152,39 @@ TEST_F(SovEvalScene, ADegradedLogScoresWorseByWhatWasTakenAway) {
   EXPECT_THAT(r.out, ::testing::HasSubstr("missed")) << "--per-frame lists the misses";
 }
 
+/// The number of `--per-frame` frame lines whose free-space verdict after `label` is "ok".
+int per_frame_ok(const std::string& out, const std::string& label) {
+  std::istringstream in(out);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.rfind("frame ", 0) == 0 ? line.find(label) : std::string::npos;
+    if (at != std::string::npos && line.compare(at + label.size(), 2, "ok") == 0) ++n;
+  }
+  return n;
+}
+
+TEST_F(SovEvalScene, PerFrameFreeSpaceVerdictsAddUpToTheFigures) {
+  // Each frame's line gives the verdict free_space.success counts (pits deeper than 0.2 m block),
+  // then the every-pit-blocks one of free_space.success_all_pits: a frame listed as failed is one
+  // the headline figure counts as failed.
+  ASSERT_NO_FATAL_FAILURE(make("holes_and_dropoffs", 2));
+  std::vector<std::string> lines = lines_of(truth_log());
+  auto f0 = scene::parse_scene_frame(lines[0]);
+  ASSERT_TRUE(f0.ok());
+  f0->free_space.reset();
+  lines[0] = scene::to_json_line(*f0);
+  write_lines(tmp_ / "no_direction.jsonl", lines);
+  const auto r = score(tmp_ / "no_direction.jsonl", "--scenario holes_and_dropoffs --seed 2 --per-frame");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto f = figures(r.out);
+  EXPECT_THAT(
+      f.at("free_space.success"),
+      ::testing::HasSubstr("(" + std::to_string(per_frame_ok(r.out, " free space ")) + " of 3 frames"));
+  EXPECT_THAT(f.at("free_space.success_all_pits"),
+              ::testing::HasSubstr("(" + std::to_string(per_frame_ok(r.out, " all pits ")) + " of 3 frames"));
+  EXPECT_EQ(per_frame_ok(r.out, " free space "), 2) << "the frame without a direction fails";
+}
+
 TEST_F(SovEvalScene, BadInputExitsTwoNamingTheFileAndLine) {
   ASSERT_NO_FATAL_FAILURE(make("street", 1));
   std::vector<std::string> lines = lines_of(truth_log());
