@@ -98,10 +98,10 @@ TEST(FreeSpace, BoxOnThePathTurnsTheCorridorJustPastIt) {
   ASSERT_TRUE(fs);
   EXPECT_EQ(fs->depth_m, 5.0);
   // The box's corner (2 m ahead, 0.3 m aside) must be half a corridor and the clearance off its
-  // axis: 2 sin(a) - 0.3 cos(a) >= 0.45 + 0.05 from a = 23 deg (22 deg without the clearance).
+  // axis: 2 sin(a) - 0.3 cos(a) >= 0.45 + 0.10 from a = 25 deg (22 deg without the clearance).
   // The box is symmetric: left wins the tie.
   EXPECT_LT(fs->azimuth_deg, 0);
-  EXPECT_NEAR(std::abs(fs->azimuth_deg), 23, 0.01);
+  EXPECT_NEAR(std::abs(fs->azimuth_deg), 25, 0.01);
   EXPECT_GE(fs->width_m, FreeSpaceConfig{}.min_width_m);
   FreeSpaceConfig no_clearance;
   no_clearance.clearance_m = 0;

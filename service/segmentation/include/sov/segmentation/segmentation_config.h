@@ -172,9 +172,10 @@ struct FreeSpaceConfig {
   /// Among corridors at most this shallower than the deepest, the one nearest the heading wins ...
   float depth_tolerance_m = 0.25f;
   /// ... of those that stay as deep with this much more room on either side, when any does (the
-  /// edge of an obstacle's points is some centimetres off its surface: 1 deg, 7.5 cm at 4.3 m,
-  /// sent a corridor into the tip of a branch on development seed 31).
-  float clearance_m = 0.05f;
+  /// edge of an obstacle's points is some centimetres off its surface, and the answer moves by
+  /// azimuth steps: one is 8.7 cm at the VOI's 5 m. With 0.05 m, 1 deg short of the truth's, 7 cm
+  /// at 4 m, sent the corridor into the tips of branches on development seed 31 of head_height).
+  float clearance_m = 0.10f;
   /// A blocker is anything this high above the ground or more (up to the VOI's top).
   float min_blocker_height_m = 0.15f;
   /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
