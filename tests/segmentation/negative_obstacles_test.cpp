@@ -2,7 +2,9 @@
 // with pits (boxes cut into the ground, their floor and walls rendered) in front of it.
 #include "negative_obstacles.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -147,6 +149,47 @@ TEST(NegativeObstacles, DeepHoleIsConfirmedAfterThreeFramesWithItsNearEdge) {
 
 TEST(NegativeObstacles, ShallowPitIsNone) {
   for (const NegativeResult& r : run({{3.0, 3.6, -0.3, 0.3, 0.12}}, 5, 0.1)) EXPECT_TRUE(r.objects.empty());
+}
+
+/// Paints into `disp` the front face (forward f, lateral l0..l1, up to `top`) of a box standing on
+/// the ground, seen by `rig` from the foot point; returns its image columns [u0, u1).
+std::pair<int, int> paint_box(cv::Mat& disp, const Rig& rig, double f, double l0, double l1, double top) {
+  const pipeline::RectifiedGeometry& g = rig.geometry;
+  int u0 = disp.cols, u1 = 0;
+  for (int v = 0; v < disp.rows; ++v) {
+    for (int u = 0; u < disp.cols; ++u) {
+      const Eigen::Vector3d D = (u + 0.5 - g.cx) / g.f_px * rig.x + (v + 0.5 - g.cy) / g.f_px * rig.y + rig.z;
+      if (!(D.x() > 0)) continue;
+      const double t = f / D.x();  // the ray meets the face's plane; t is z along the optical axis
+      const Eigen::Vector3d P = t * D + Eigen::Vector3d(0, 0, kHeight);
+      if (P.y() < l0 || P.y() > l1 || P.z() < 0 || P.z() > top) continue;
+      disp.at<float>(v, u) = static_cast<float>(g.f_px * g.baseline_m / t);
+      u0 = std::min(u0, u), u1 = std::max(u1, u + 1);
+    }
+  }
+  return {u0, u1};
+}
+
+TEST(NegativeObstacles, DeepPixelsBesideAnObstacleAreNoHole) {
+  // A box 3.5 m ahead; the 20 columns of ground right of it read 0.7 of their disparity (the
+  // matching's spread across its edge), which puts them far under the plane. Beside the box they
+  // are no hole; the same strip with the occluder margin off is one.
+  const Rig rig;
+  cv::Mat disp = rig.render({}, 0);
+  const auto [u0, u1] = paint_box(disp, rig, 3.5, -0.3, 0.3, 0.8);
+  ASSERT_LT(u0, u1);
+  const pipeline::RectifiedGeometry& g = rig.geometry;
+  for (int v = 0; v < disp.rows; ++v) {
+    for (int u = u1; u < u1 + 20; ++u) {
+      const Eigen::Vector3d D = (u + 0.5 - g.cx) / g.f_px * rig.x + (v + 0.5 - g.cy) / g.f_px * rig.y + rig.z;
+      const double forward = D.z() < 0 ? kHeight / -D.z() * D.x() : 1e9;  // where the ray meets the ground
+      if (forward > 3.6 && forward < 4.6) disp.at<float>(v, u) *= 0.7f;
+    }
+  }
+  EXPECT_TRUE(find_negative_candidates(disp, rig.geometry, rig.ground(), {}, {}).empty());
+  NegativeConfig no_margin;
+  no_margin.occluder_margin_px = 0;
+  EXPECT_FALSE(find_negative_candidates(disp, rig.geometry, rig.ground(), no_margin, {}).empty());
 }
 
 TEST(NegativeObstacles, PlatformEdgeAcrossThePathIsFoundAtItsEdge) {

@@ -121,6 +121,10 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   std::vector<Sample> samples;
   cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1),
           shallow = cv::Mat::zeros(nf, nl, CV_32SC1);
+  // The sampled grid's points standing above the ground (occluders), and the samples' depths.
+  const int grid_rows = (disparity.rows + step - 1) / step, grid_cols = (disparity.cols + step - 1) / step;
+  cv::Mat occluder = cv::Mat::zeros(grid_rows, grid_cols, CV_8UC1);
+  std::vector<bool> is_deep;
   auto cell_of = [&](float f, float l, int* cf, int* cl) {
     if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) return false;
     *cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
@@ -138,6 +142,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       const Eigen::Vector3f X((static_cast<float>(u) + 0.5f - static_cast<float>(g.cx)) * inv_f * z, y * z,
                               z);
       const float h = up.dot(X) + cam_h;
+      if (h > config.occluder_height_m) occluder.at<std::uint8_t>(v / step, u / step) = 255;
       int cf = 0, cl = 0;
       if (std::abs(h) <= config.below_m && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
         ++seen_ground.at<int>(cf, cl);
@@ -147,9 +152,25 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       const float f = fwd.dot(P), l = right.dot(P);
       if (!cell_of(f, l, &cf, &cl)) continue;
       samples.push_back({{u, v}, P, f, l, cf * nl + cl});
-      ++(h < -config.below_m ? counts : shallow).at<int>(cf, cl);
+      is_deep.push_back(h < -config.below_m);
     }
   }
+  // Samples under the plane near an occluder in the image are no evidence of a hole: the
+  // matching spreads disparity across a depth edge (the foreground's over the background, the
+  // background's over the foreground's rim), and the ground just behind an obstacle is hidden.
+  const int margin = std::max(0, config.occluder_margin_px) / step;
+  if (margin > 0) {
+    cv::dilate(occluder, occluder,
+               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin + 1, 2 * margin + 1)));
+  }
+  std::size_t n_kept = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    if (margin > 0 && occluder.at<std::uint8_t>(s.px.y / step, s.px.x / step) != 0) continue;
+    ++(is_deep[i] ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
+    samples[n_kept++] = s;
+  }
+  samples.resize(n_kept);
   if (samples.empty()) return out;
 
   cv::Mat occupied = cv::Mat::zeros(nf, nl, CV_8UC1);

@@ -92,6 +92,13 @@ struct NegativeConfig {
   /// A candidate region grows by up to this many cells over the cells next to it whose samples
   /// mostly lie between extent_below_m and below_m under the plane (negative_obstacles.cpp).
   int grow_cells = 3;
+  /// A pixel under the plane counts only when no sampled pixel within occluder_margin_px of it (a
+  /// square, in the image) stands more than occluder_height_m above the plane: stereo matching
+  /// spreads disparity across an obstacle's edge, and the ground just behind it is hidden. On the
+  /// development seeds 31-33 the false holes 3-5 m ahead beside boxes, walls and a sign had 30-100 %
+  /// of their deep pixels within 24 px of such a pixel, the true holes, drop-offs and stairs none.
+  int occluder_margin_px = 24;
+  float occluder_height_m = 0.15f;
   /// A pixel counts only when its match in the right image (u - disparity) is at least this far
   /// inside it: nearer the border the match is made against the padded border (a guess), and the
   /// bottom-left corner of the ground then falls away by 0.2-0.4 m in a few frames of a walk.
