@@ -9,7 +9,8 @@
 // h < 0 seen from the camera (height d) crosses the ground at P' = P * d / (d - h): the near side
 // of the hole, which is where the wearer would step into it. A platform edge or a stair well shows
 // as "ground missing": the rows beyond its edge see far below the plane, and their crossings line
-// up along the edge.
+// up along the edge. Pixels near an obstacle in the image do not count (occluder_margin_px): the
+// disparity there is spread across the obstacle's edge, and the ground behind it is hidden.
 
 #include <utility>
 #include <vector>
