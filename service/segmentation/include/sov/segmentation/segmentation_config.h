@@ -92,6 +92,13 @@ struct NegativeConfig {
   /// A candidate region grows by up to this many cells over the cells next to it whose samples
   /// mostly lie between extent_below_m and below_m under the plane (negative_obstacles.cpp).
   int grow_cells = 3;
+  /// A pixel under the plane counts only when no sampled pixel within occluder_margin_px of it (a
+  /// square, in the image) stands more than occluder_height_m above the plane: stereo matching
+  /// spreads disparity across an obstacle's edge, and the ground just behind it is hidden. On the
+  /// development seeds 31-33 the false holes 3-5 m ahead beside boxes, walls and a sign had 30-100 %
+  /// of their deep pixels within 24 px of such a pixel, the true holes, drop-offs and stairs none.
+  int occluder_margin_px = 24;
+  float occluder_height_m = 0.15f;
   /// A pixel counts only when its match in the right image (u - disparity) is at least this far
   /// inside it: nearer the border the match is made against the padded border (a guess), and the
   /// bottom-left corner of the ground then falls away by 0.2-0.4 m in a few frames of a walk.
@@ -188,9 +195,10 @@ struct FreeSpaceConfig {
   /// Among corridors at most this shallower than the deepest, the one nearest the heading wins ...
   float depth_tolerance_m = 0.25f;
   /// ... of those that stay as deep with this much more room on either side, when any does (the
-  /// edge of an obstacle's points is some centimetres off its surface: 1 deg, 7.5 cm at 4.3 m,
-  /// sent a corridor into the tip of a branch on development seed 31).
-  float clearance_m = 0.05f;
+  /// edge of an obstacle's points is some centimetres off its surface, and the answer moves by
+  /// azimuth steps: one is 8.7 cm at the VOI's 5 m. With 0.05 m, 1 deg short of the truth's, 7 cm
+  /// at 4 m, sent the corridor into the tips of branches on development seed 31 of head_height).
+  float clearance_m = 0.10f;
   /// A blocker is anything this high above the ground or more (up to the VOI's top).
   float min_blocker_height_m = 0.15f;
   /// The theta-disparity map around the foot point: azimuth bins (deg) and range bins (m).
