@@ -187,15 +187,21 @@ TEST(Gravity, TheGyroCarriesTheDirectionThroughATurn) {
   EXPECT_LT(angle_deg(*est.down_imu(), expected), 0.5);
 }
 
-TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
-  const auto g = geometry();
+/// A frame of geometry() over level ground 1.6 m below a level camera.
+FrameContext level_ground_context() {
   FrameContext ctx;
-  ctx.geometry = g;
+  ctx.geometry = geometry();
   GroundModel gm;
   gm.up = -Eigen::Vector3d::UnitY();
   gm.d = 1.6;
   gm.complete_frame();
   ctx.ground = gm;
+  return ctx;
+}
+
+TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
+  const auto g = geometry();
+  FrameContext ctx = level_ground_context();
   // Two superpixels (left and right half, at scale 8): the left has 8 ground points and 2 points
   // 0.2 m up (grown to ground: the superpixel votes ground, they are within grow_max); the right
   // has a pole: 10 points 0.2-2 m up and 2 on the ground (it stays obstacle).
@@ -237,6 +243,46 @@ TEST(GroundLabels, PointsWithinTheBandAreGroundAndGrowOverGroundSuperpixels) {
   EXPECT_EQ(labels.at<std::uint16_t>(600, 100), scene::kLabelGround);
   EXPECT_EQ(labels.at<std::uint16_t>(600, 120), scene::kLabelNone);
   EXPECT_EQ(labels.at<std::uint16_t>(600, 121), 7);
+}
+
+TEST(GroundLabels, ASuperpixelWhosePointsLieBelowThePlaneIsALowerSurfaceNotGround) {
+  // Three superpixels (thirds of the image, scale 8): the pavement; a kerb's road 12 cm down
+  // (every point within inlier_m and, 4 m ahead, within the label band); and pavement with a
+  // few low points (stereo noise): only the road is a lower surface.
+  const auto g = geometry();
+  FrameContext ctx = level_ground_context();
+  std::vector<fusion::SegmentationPoint> pts;
+  auto add = [&](double height, int u) {
+    fusion::SegmentationPoint p;
+    p.p_cam = Eigen::Vector3f(0, static_cast<float>(1.6 - height), 4.0f);
+    p.pixel = {u, 600};
+    pts.push_back(p);
+  };
+  for (int i = 0; i < 10; ++i) add(0.01 * (i % 3) - 0.01, 100 + 4 * i);   // pavement
+  for (int i = 0; i < 10; ++i) add(-0.12 + 0.01 * (i % 3), 500 + 4 * i);  // the road
+  for (int i = 0; i < 10; ++i) add(i < 3 ? -0.09 : 0.0, 900 + 4 * i);     // noisy pavement
+  ctx.points = &pts;
+  ctx.superpixels = cv::Mat(90, 160, CV_32SC1, cv::Scalar(0));
+  ctx.superpixels(cv::Rect(53, 0, 53, 90)).setTo(1);
+  ctx.superpixels(cv::Rect(106, 0, 54, 90)).setTo(2);
+  ctx.superpixel_scale = 8;
+  ctx.superpixel_count = 3;
+  const GroundConfig config;
+  ASSERT_TRUE(LabelBand(config, 1.6, g).contains(-0.12f, 4.0f)) << "pixel by pixel the road is ground";
+  const auto sp = label_ground_points(ctx, config, SceneVolume{});
+  ASSERT_EQ(sp.size(), 3u);
+  EXPECT_EQ(sp[0], kSuperpixelGround);
+  EXPECT_EQ(sp[1], kSuperpixelLower);
+  EXPECT_EQ(sp[2], kSuperpixelGround);
+  // The road's points stay ground for the obstacles (no obstacle) ...
+  for (int i = 10; i < 20; ++i) EXPECT_EQ(ctx.is_ground[static_cast<std::size_t>(i)], 1) << i;
+  // ... but none of its pixels is painted ground; the pavement's are, the noisy one's too.
+  cv::Mat labels = cv::Mat::zeros(g.size, CV_16UC1), loose;
+  paint_ground(ctx, sp, config, labels, loose);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 104), scene::kLabelGround);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 904), scene::kLabelGround);
+  EXPECT_EQ(labels.at<std::uint16_t>(600, 900), scene::kLabelGround);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(labels.at<std::uint16_t>(600, 500 + 4 * i), scene::kLabelNone) << i;
 }
 
 TEST(GroundLabels, TheLabelBandIsNarrowerThanTheInlierBandAndWidensWithTheDisparityError) {

@@ -1,6 +1,7 @@
 #include "ground_labels.h"
 
 #include <cmath>
+#include <optional>
 
 #include "parallel_chunks.h"
 #include "sov/scene/labels.h"
@@ -47,14 +48,21 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
                           kMinRowsPerChunk);
   const auto hist_count = static_cast<std::size_t>(std::max(point_chunks.count, row_chunks.count));
   std::vector<int> chunk_votes(hist_count * sp_count, 0), chunk_counts(hist_count * sp_count, 0);
+  // The points of each superpixel, and those of them under the plane by more than lower_surface_m
+  // (GroundConfig: a lower surface).
+  std::vector<int> chunk_samples(hist_count * sp_count, 0), chunk_below(hist_count * sp_count, 0);
   const cv::Mat* prev = ctx.previous_labels;
   const bool have_prev = prev != nullptr && !prev->empty();
   parallel_chunks(point_chunks, [&](int c, int begin, int end) {
     int* votes = chunk_votes.data() + static_cast<std::size_t>(c) * sp_count;
     int* counts = chunk_counts.data() + static_cast<std::size_t>(c) * sp_count;
+    int* samples = chunk_samples.data() + static_cast<std::size_t>(c) * sp_count;
+    int* below = chunk_below.data() + static_cast<std::size_t>(c) * sp_count;
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
       const auto sp = static_cast<std::size_t>(superpixel.of(pts[i].pixel));
       ++counts[sp];
+      ++samples[sp];
+      if (ctx.height[i] < -config.lower_surface_m) ++below[sp];
       bool ground = ctx.is_ground[i] != 0;
       if (!ground && have_prev && pts[i].pixel_prev.x >= 0 && pts[i].pixel_prev.y >= 0) {
         const int u = static_cast<int>(pts[i].pixel_prev.x + 0.5f),
@@ -96,18 +104,26 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
   }
   std::vector<std::uint8_t> ground_sp(sp_count, 0);
   for (std::size_t k = 0; k < sp_count; ++k) {
-    int votes = 0, counts = 0;
+    int votes = 0, counts = 0, samples = 0, below = 0;
     for (std::size_t c = 0; c < hist_count; ++c) {
       votes += chunk_votes[c * sp_count + k];
       counts += chunk_counts[c * sp_count + k];
+      samples += chunk_samples[c * sp_count + k];
+      below += chunk_below[c * sp_count + k];
     }
-    ground_sp[k] =
-        counts >= 3 && static_cast<float>(votes) >= config.superpixel_vote * static_cast<float>(counts);
+    if (samples >= 3 &&
+        static_cast<float>(below) >= config.lower_surface_share * static_cast<float>(samples)) {
+      ground_sp[k] = kSuperpixelLower;
+    } else if (counts >= 3 &&
+               static_cast<float>(votes) >= config.superpixel_vote * static_cast<float>(counts)) {
+      ground_sp[k] = kSuperpixelGround;
+    }
   }
   parallel_chunks(point_chunks, [&](int, int begin, int end) {
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
       if (ctx.is_ground[i] != 0 || std::abs(ctx.height[i]) >= config.grow_max_m) continue;
-      if (ground_sp[static_cast<std::size_t>(superpixel.of(pts[i].pixel))] != 0) ctx.is_ground[i] = 1;
+      if (ground_sp[static_cast<std::size_t>(superpixel.of(pts[i].pixel))] == kSuperpixelGround)
+        ctx.is_ground[i] = 1;
     }
   });
   return ground_sp;
@@ -119,8 +135,15 @@ void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& grou
   if (!ctx.ground) return;
   const LabelBand band(config, ctx.ground->d, ctx.geometry);
   const auto& pts = *ctx.points;
+  const bool have_superpixels = !ground_superpixels.empty() && !ctx.superpixels.empty();
+  const std::optional<SuperpixelLookup> superpixel =
+      have_superpixels ? std::optional<SuperpixelLookup>(std::in_place, ctx) : std::nullopt;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (ctx.is_ground[i] == 0) continue;
+    if (superpixel &&
+        ground_superpixels[static_cast<std::size_t>(superpixel->of(pts[i].pixel))] == kSuperpixelLower) {
+      continue;
+    }
     paint_point(labels, pts[i].pixel, 2, scene::kLabelGround);
     const bool in_band = band.contains(ctx.height[i], pts[i].p_cam.z());
     paint_point<std::uint8_t>(loose, pts[i].pixel, 2, in_band ? 0 : 1);
@@ -148,7 +171,8 @@ void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& grou
       const double base = g.up.y() * y + g.up.z();
       for (int u = 0; u < labels.cols; u += 2) {
         if (!(drow[u] > 0)) continue;
-        if (ground_superpixels[static_cast<std::size_t>(srow[sp_column[static_cast<std::size_t>(u)]])] == 0) {
+        if (ground_superpixels[static_cast<std::size_t>(srow[sp_column[static_cast<std::size_t>(u)]])] !=
+            kSuperpixelGround) {
           continue;
         }
         const double z = fb / drow[u];

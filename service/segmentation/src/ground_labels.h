@@ -12,8 +12,16 @@
 
 namespace sov::segmentation {
 
-/// Fills ctx.height, ctx.is_ground and ctx.in_voi for ctx.points; returns the superpixels voted
-/// ground (per superpixel 1/0; empty without superpixels or ground).
+/// What label_ground_points decided of each superpixel.
+enum SuperpixelVerdict : std::uint8_t {
+  kSuperpixelOther = 0,
+  kSuperpixelGround = 1,  ///< voted ground: its pixels near the plane are painted ground
+  kSuperpixelLower = 2,   ///< a lower surface (GroundConfig::lower_surface_m): none of it is ground
+};
+
+/// Fills ctx.height, ctx.is_ground and ctx.in_voi for ctx.points; returns each superpixel's
+/// SuperpixelVerdict (empty without superpixels or ground). A lower surface's points stay ground
+/// for the obstacles (they are no obstacle), but are not painted ground.
 std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundConfig& config,
                                               const SceneVolume& voi);
 
@@ -35,8 +43,9 @@ class LabelBand {
   float above_, below_, above_per_m_, below_per_m_;
 };
 
-/// Writes kLabelGround into `labels` (CV_16U, input size) on the ground points' pixels and on the
-/// pixels of ground superpixels whose current disparity lies within grow_max_m of the plane.
+/// Writes kLabelGround into `labels` (CV_16U, input size) on the ground points' pixels outside
+/// lower-surface superpixels and on the pixels of ground superpixels whose current disparity lies
+/// within grow_max_m of the plane.
 /// `loose` (CV_8U, input size) gets 1 on those of them outside the label band (in_label_band):
 /// the obstacles' feet walk over them (object_feet.h), then drop_loose_ground unlabels the rest.
 void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,

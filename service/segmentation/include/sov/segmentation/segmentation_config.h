@@ -30,6 +30,16 @@ struct GroundConfig {
   /// over 5-30 cm above it.
   float label_above_m = 0.03f, label_above_px = 1.0f;
   float label_below_m = 0.08f, label_below_px = 1.3f;
+  /// A superpixel is a lower surface, no ground, when at least lower_surface_share of its points
+  /// (the fused model's) lie more than lower_surface_m below the plane (their median does): a
+  /// kerb's road 12-16 cm down, the floor of a shallow pothole. Their pixels are within the label
+  /// band far ahead (16 cm below at 4 m) and their points within inlier_m, so pixel by pixel they
+  /// are ground; a superpixel's median is not (on dev seed 32 of street the road's pixels lie a
+  /// median 9-10 cm under the fitted plane at 2-5 m, the ground's 0-0.5 cm, 10 % of them 3-5 cm
+  /// under it). The fused points, not the current disparity: one frame's disparity has patches of
+  /// ground 5-15 cm low, which the model's points, confirmed over frames, do not have.
+  float lower_surface_m = 0.05f;
+  float lower_surface_share = 0.5f;
   /// Every this-th pixel in both directions feeds the V-disparity histogram.
   int histogram_step = 4;
   /// Bin size of the V-disparity's disparity axis (px at input resolution).
