@@ -256,6 +256,7 @@ TEST(GroundLabels, ASuperpixelWhosePointsLieBelowThePlaneIsALowerSurfaceNotGroun
     fusion::SegmentationPoint p;
     p.p_cam = Eigen::Vector3f(0, static_cast<float>(1.6 - height), 4.0f);
     p.pixel = {u, 600};
+    p.confidence = 5;  // confirmed by the fusion
     pts.push_back(p);
   };
   for (int i = 0; i < 10; ++i) add(0.01 * (i % 3) - 0.01, 100 + 4 * i);   // pavement
@@ -283,6 +284,10 @@ TEST(GroundLabels, ASuperpixelWhosePointsLieBelowThePlaneIsALowerSurfaceNotGroun
   EXPECT_EQ(labels.at<std::uint16_t>(600, 904), scene::kLabelGround);
   EXPECT_EQ(labels.at<std::uint16_t>(600, 900), scene::kLabelGround);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(labels.at<std::uint16_t>(600, 500 + 4 * i), scene::kLabelNone) << i;
+  // The same points in the cold start (one frame's disparity, not confirmed): no lower surface.
+  for (auto& p : pts) p.confidence = 1;
+  const auto cold = label_ground_points(ctx, config, SceneVolume{});
+  EXPECT_EQ(cold[1], kSuperpixelGround);
 }
 
 TEST(GroundLabels, TheLabelBandIsNarrowerThanTheInlierBandAndWidensWithTheDisparityError) {

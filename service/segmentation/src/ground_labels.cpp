@@ -48,8 +48,8 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
                           kMinRowsPerChunk);
   const auto hist_count = static_cast<std::size_t>(std::max(point_chunks.count, row_chunks.count));
   std::vector<int> chunk_votes(hist_count * sp_count, 0), chunk_counts(hist_count * sp_count, 0);
-  // The points of each superpixel, and those of them under the plane by more than lower_surface_m
-  // (GroundConfig: a lower surface).
+  // The confirmed points of each superpixel, and those of them under the plane by more than
+  // lower_surface_m (GroundConfig: a lower surface).
   std::vector<int> chunk_samples(hist_count * sp_count, 0), chunk_below(hist_count * sp_count, 0);
   const cv::Mat* prev = ctx.previous_labels;
   const bool have_prev = prev != nullptr && !prev->empty();
@@ -61,8 +61,10 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
       const auto sp = static_cast<std::size_t>(superpixel.of(pts[i].pixel));
       ++counts[sp];
-      ++samples[sp];
-      if (ctx.height[i] < -config.lower_surface_m) ++below[sp];
+      if (pts[i].confidence >= config.lower_surface_min_confidence) {
+        ++samples[sp];
+        if (ctx.height[i] < -config.lower_surface_m) ++below[sp];
+      }
       bool ground = ctx.is_ground[i] != 0;
       if (!ground && have_prev && pts[i].pixel_prev.x >= 0 && pts[i].pixel_prev.y >= 0) {
         const int u = static_cast<int>(pts[i].pixel_prev.x + 0.5f),

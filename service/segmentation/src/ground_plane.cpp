@@ -157,13 +157,13 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   if (best_score <= 0) return std::nullopt;
   auto plane = model_from_m(best_a * n0 + best_c * Eigen::Vector3d::UnitZ(), fb);
   if (!plane) return std::nullopt;
-  // Least squares on the pixels within half the inlier distance, three times (each pass with the
-  // last one's plane), then the final count. With a trusted prior the voted line is within a bin
-  // of the ground; a wider pass (once twice inlier_m, then inlier_m) takes a kerb's road 12-16 cm
-  // below, or the ground beyond a kerb down ahead, into the fit, and the plane tilts towards it
-  // (dev seeds 31-32 of street: mean angle error 0.73-0.79 deg, 0.34-0.44 without the widest).
-  // Without a prior the vote leaves the roll free: the first pass then takes the whole band.
-  refine(samples, fb, narrow ? config.inlier_m * 0.5 : config.inlier_m, &*plane);
+  // Least squares on the pixels within the inlier distance, then twice within half of it (each
+  // pass with the last one's plane), then the final count. A first pass within twice inlier_m (as
+  // before) took a kerb's road 12-16 cm below, or the ground beyond a kerb down ahead, into the fit
+  // and tilted the plane towards it (dev seeds 31-32 of street: mean angle error 0.73-0.79 deg,
+  // 0.34-0.44 without it). Starting within half the inlier distance is too narrow while the
+  // gravity filter settles (its first frames' prior is a degree or two off).
+  refine(samples, fb, config.inlier_m, &*plane);
   refine(samples, fb, config.inlier_m * 0.5, &*plane);
   refine(samples, fb, config.inlier_m * 0.5, &*plane);
   int n = 0;

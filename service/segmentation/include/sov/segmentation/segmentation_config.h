@@ -40,6 +40,10 @@ struct GroundConfig {
   /// ground 5-15 cm low, which the model's points, confirmed over frames, do not have.
   float lower_surface_m = 0.05f;
   float lower_surface_share = 0.5f;
+  /// ... counting only points of at least this confidence (frames tracked: the fusion's
+  /// min_confidence): in the cold start the points are one frame's disparity, and its noise put a
+  /// fifth of the ground of the first frames of dev seed 32 of people_crossing under the margin.
+  float lower_surface_min_confidence = 5.0f;
   /// Every this-th pixel in both directions feeds the V-disparity histogram.
   int histogram_step = 4;
   /// Bin size of the V-disparity's disparity axis (px at input resolution).
