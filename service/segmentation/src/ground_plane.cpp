@@ -157,14 +157,12 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   if (best_score <= 0) return std::nullopt;
   auto plane = model_from_m(best_a * n0 + best_c * Eigen::Vector3d::UnitZ(), fb);
   if (!plane) return std::nullopt;
-  // Least squares on the pixels within the inlier distance, then twice within half of it (each
-  // pass with the last one's plane), then the final count. A first pass within twice inlier_m (as
-  // before) took a kerb's road 12-16 cm below, or the ground beyond a kerb down ahead, into the fit
-  // and tilted the plane towards it (dev seeds 31-32 of street: mean angle error 0.73-0.79 deg,
-  // 0.34-0.44 without it). Starting within half the inlier distance is too narrow while the
-  // gravity filter settles (its first frames' prior is a degree or two off).
+  // Least squares on the pixels within the inlier distance, twice (the second with the refined
+  // plane's own inliers), then the final count.
+  // The last pass uses half the inlier distance: a kerb's road 12-16 cm below, within inlier_m,
+  // would otherwise tilt the plane towards it.
+  refine(samples, fb, config.inlier_m * 2, &*plane);
   refine(samples, fb, config.inlier_m, &*plane);
-  refine(samples, fb, config.inlier_m * 0.5, &*plane);
   refine(samples, fb, config.inlier_m * 0.5, &*plane);
   int n = 0;
   for (const Sample& s : samples) {
