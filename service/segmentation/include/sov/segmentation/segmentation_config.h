@@ -35,9 +35,10 @@ struct GroundConfig {
   /// kerb's road 12-16 cm down, the floor of a shallow pothole. Their pixels are within the label
   /// band far ahead (16 cm below at 4 m) and their points within inlier_m, so pixel by pixel they
   /// are ground; a superpixel's median is not (on dev seed 32 of street the road's pixels lie a
-  /// median 9-10 cm under the fitted plane at 2-5 m, the ground's 0-0.5 cm, 10 % of them 3-5 cm
-  /// under it). The fused points, not the current disparity: one frame's disparity has patches of
-  /// ground 5-15 cm low, which the model's points, confirmed over frames, do not have.
+  /// median 6.5-8 cm under the fitted plane at 2-5 m, the ground's -0.5 to +1 cm, 10 % of them
+  /// 3-4 cm under it). The fused points, not the current disparity: one frame's disparity has
+  /// patches of ground 5-15 cm low, which the model's points, confirmed over frames, do not have
+  /// (with the disparity, boxes_and_poles s31 lost 0.7 % of its ground IoU).
   float lower_surface_m = 0.05f;
   float lower_surface_share = 0.5f;
   /// ... counting only points of at least this confidence (frames tracked: the fusion's
