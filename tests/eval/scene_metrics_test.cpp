@@ -213,6 +213,63 @@ TEST(MatchDetections, AMergedClusterRecallsEveryObjectItHolds) {
   EXPECT_EQ(strict.outcome[0], DetectionOutcome::kFalsePositive);
 }
 
+TEST(MatchDetections, AClusterWhoseBoxFitsItsLargestObjectRecallsTheOthersItHolds) {
+  // A large crate with a small one beside it and one partly hidden before it, one detection over
+  // the three: IoU 0.87 with the large crate alone, 0.92 with the cluster's box. Its better fit
+  // must not lose the small ones that a looser box over the same cluster, matching none of them
+  // one-to-one, recalls.
+  const std::vector<TruthObject> gt = {truth(1, ObjectClass::kObstacle, {0, 0, 80, 100}),
+                                       truth(2, ObjectClass::kObstacle, {80, 20, 100, 100}),
+                                       truth(3, ObjectClass::kObstacle, {30, 40, 60, 100}),
+                                       truth(4, ObjectClass::kObstacle, {200, 0, 220, 100})};
+  const std::vector<scene::SceneObject> tight = {object(7, ObjectClass::kObstacle, {0, 0, 92, 100})};
+  const FrameMatch m = match_detections(gt, tight, MatchRule{});
+  EXPECT_EQ(m.truth_detection[0], 0);
+  EXPECT_FALSE(m.truth_merged[0]) << "its one-to-one match stays one";
+  EXPECT_EQ(m.truth_detection[1], 0);
+  EXPECT_EQ(m.truth_detection[2], 0);
+  EXPECT_TRUE(m.truth_merged[1] && m.truth_merged[2]);
+  EXPECT_EQ(m.truth_detection[3], -1);
+  EXPECT_EQ(m.outcome[0], DetectionOutcome::kTruePositive);
+  EXPECT_TRUE(m.detection_merged[0]);
+  const std::vector<scene::SceneObject> loose = {object(7, ObjectClass::kObstacle, {0, 0, 100, 170})};
+  const FrameMatch l = match_detections(gt, loose, MatchRule{});
+  EXPECT_TRUE(l.truth_merged[0]) << "IoU 0.47 with the large crate, 0.59 with the cluster";
+  EXPECT_EQ(l.truth_detection[0], 0);
+  EXPECT_EQ(l.truth_detection[1], 0);
+  EXPECT_EQ(l.truth_detection[2], 0);
+
+  // A box over the large crate's upper part holds less than half of each small one's box: it
+  // matches the large crate one-to-one and recalls nothing else.
+  const std::vector<scene::SceneObject> narrow = {object(7, ObjectClass::kObstacle, {0, 0, 90, 60})};
+  const FrameMatch n = match_detections(gt, narrow, MatchRule{});
+  EXPECT_EQ(n.truth_detection[0], 0);
+  EXPECT_EQ(n.truth_detection[1], -1);
+  EXPECT_FALSE(n.detection_merged[0]);
+
+  // A wall matched one-to-one holds what stands before it without a cluster of it.
+  const std::vector<scene::SceneObject> wall = {object(7, ObjectClass::kWall, {0, 0, 92, 100})};
+  const FrameMatch w = match_detections(gt, wall, MatchRule{});
+  EXPECT_EQ(w.truth_detection[0], 0);
+  EXPECT_EQ(w.truth_detection[1], -1);
+  EXPECT_EQ(w.truth_detection[2], -1);
+  EXPECT_FALSE(w.detection_merged[0]);
+}
+
+TEST(MatchDetections, AOneToOneMatchHoldingOnlyMatchedObjectsIsNoCluster) {
+  // A box before a wider one, each detected on its own: the wider one's detection holds both,
+  // but every object it holds has a match, so it stays a plain one-to-one match.
+  const std::vector<TruthObject> gt = {truth(1, ObjectClass::kObstacle, {0, 0, 100, 100}),
+                                       truth(2, ObjectClass::kObstacle, {40, 50, 60, 100})};
+  const std::vector<scene::SceneObject> dets = {object(7, ObjectClass::kObstacle, {0, 0, 100, 100}),
+                                                object(8, ObjectClass::kObstacle, {40, 50, 60, 100})};
+  const FrameMatch m = match_detections(gt, dets, MatchRule{});
+  EXPECT_EQ(m.truth_detection[0], 0);
+  EXPECT_EQ(m.truth_detection[1], 1);
+  EXPECT_FALSE(m.detection_merged[0]);
+  EXPECT_FALSE(m.truth_merged[0] || m.truth_merged[1]);
+}
+
 TEST(MatchDetections, AClusterMuchLargerThanItsObjectsIsNoMerge) {
   const std::vector<TruthObject> gt = {truth(1, ObjectClass::kObstacle, {0, 0, 10, 10}),
                                        truth(2, ObjectClass::kObstacle, {10, 0, 20, 10})};

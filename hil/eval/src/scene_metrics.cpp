@@ -185,10 +185,14 @@ FrameMatch match_detections(const std::vector<TruthObject>& truth,
     decide(p.d, truth[p.t].care);
   }
 
-  // The merge allowance: a deliberately merged cluster of several truth objects.
+  // The merge allowance: a deliberately merged cluster of several truth objects. An obstacle taken
+  // one-to-one above is a cluster too when it holds truth objects no detection matched: its box
+  // fitting the cluster's largest member must not leave the others it holds missed, when a looser
+  // box over the same cluster would have recalled them all. A wall matched to a wall is no
+  // cluster (the segmentation never merges a wall with what stands before it: an object inside a
+  // wall's box that no detection matched is one it missed).
   if (rule.merge_allowance) {
     for (std::size_t d = 0; d < detections.size(); ++d) {
-      if (decided[d]) continue;
       const Box db = box_of(detections[d]);
       std::vector<std::size_t> held;
       Box around;
@@ -201,6 +205,14 @@ FrameMatch match_detections(const std::vector<TruthObject>& truth,
         cared = cared || truth[t].care;
       }
       if (held.size() < 2 || box_iou(db, around) < rule.min_iou) continue;
+      if (decided[d]) {
+        if (detections[d].object_class == scene::ObjectClass::kWall) continue;
+        const bool recalls =
+            std::any_of(held.begin(), held.end(), [&](std::size_t t) { return m.truth_detection[t] < 0; });
+        // Every object it holds has its own match: a one-to-one match only. (Its own truth object
+        // is among those it holds: IoU >= 0.5 puts at least half of that box inside.)
+        if (!recalls) continue;
+      }
       decide(d, cared);
       m.detection_merged[d] = true;
       for (std::size_t t : held) {

@@ -86,9 +86,9 @@ struct MatchRule {
   double min_iou = 0.5;  ///< one-to-one when IoU >= this ...
   /// ... or when this share of the detection's box lies inside the truth's (> 1: never)
   double min_detection_inside = 2.0;
-  /// the paper's allowance for a deliberately merged cluster: an unmatched detection whose box holds
-  /// >= 2 truth objects, each with >= merge_min_inside of its box inside, and whose IoU with their
-  /// union box is >= min_iou, matches them all
+  /// the paper's allowance for a deliberately merged cluster: a detection whose box holds >= 2 truth
+  /// objects, each with >= merge_min_inside of its box inside, and whose IoU with their union box is
+  /// >= min_iou, matches them all (one matched one-to-one: an obstacle, when one of them is unmatched)
   bool merge_allowance = true;
   double merge_min_inside = 0.5;
 };
