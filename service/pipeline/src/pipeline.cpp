@@ -3,7 +3,7 @@
 namespace sov::pipeline {
 
 void set_volume_of_interest(PipelineConfig& config, float forward_m, float half_width_m) {
-  config.fusion.voi.front_m = forward_m;
+  config.fusion.voi.front_m = forward_m + kFusionDepthMarginM;
   config.fusion.voi.left_m = half_width_m;
   config.fusion.voi.right_m = half_width_m;
   config.segmentation.voi.forward_m = forward_m;

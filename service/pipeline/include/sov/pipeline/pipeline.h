@@ -21,6 +21,23 @@
 
 namespace sov::pipeline {
 
+/// The fusion keeps its model this much deeper (m) than the scene's volume reaches ahead: a point
+/// needs the fusion's min_confidence frames (5) before the segmentation sees it, 0.47 m of walking
+/// at 1.4 m/s and 15 fps, and under a pitched head the fusion's camera-frame box cuts the low part
+/// of an object at the volume's front (camera height x sin(pitch) nearer: 0.4 m at 15 deg). With
+/// the same 5 m for both, an object entering the volume went undetected for its first 4-6 frames:
+/// 123 of the 477 obstacles missed on the development seeds 31-33 were 4.7 m away or more and had
+/// no detection at all.
+inline constexpr float kFusionDepthMarginM = 1.0f;
+
+/// The fusion's defaults with its model's box kFusionDepthMarginM deeper than a scene volume
+/// forward_m ahead.
+inline fusion::FusionConfig fusion_config_for(float forward_m) {
+  fusion::FusionConfig c;
+  c.voi.front_m = forward_m + kFusionDepthMarginM;
+  return c;
+}
+
 /// \brief Budgets and parameters of every stage (the paper's values are the defaults). The stages
 /// up to fusion share the 66 ms of a frame at 15 fps (1280x720 on the device's 2 cores; `sov-bench`
 /// shows the medians and p95s against them); segmentation's 10 ms (issue 4) comes on top, so one
@@ -35,13 +52,13 @@ struct PipelineConfig {
   double segmentation_budget_ms = 10.0;
   DisparityConfig disparity;
   egomotion::EgomotionConfig egomotion;
-  fusion::FusionConfig fusion;
+  fusion::FusionConfig fusion = fusion_config_for(static_cast<float>(segmentation::SceneVolume{}.forward_m));
   segmentation::SegmentationConfig segmentation;
 };
 
 /// \brief Sets the volume of interest of every stage that has one: the fusion's camera-frame box
-/// and the segmentation's heading-frame volume (5 m ahead and 2.5 m to each side by default; 10 m
-/// is the other common setting).
+/// (kFusionDepthMarginM deeper) and the segmentation's heading-frame volume (5 m ahead and 2.5 m to
+/// each side by default; 10 m is the other common setting).
 void set_volume_of_interest(PipelineConfig& config, float forward_m, float half_width_m);
 
 /// \brief What one frame produced.
