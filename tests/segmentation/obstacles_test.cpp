@@ -165,6 +165,37 @@ TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
   EXPECT_TRUE(all[0].head_height);
 }
 
+TEST(Obstacles, AStandingPolesBoxLeavesOutTheSparseHaloBesideIt) {
+  // A 0.12 m pole 4 m ahead (21 px) with the halo of stereo fattening over 0.2 m (35 px) on its
+  // left at its depth, a sixth as dense: one region, whose points' 1 % percentiles span the halo.
+  SyntheticScene scene;
+  scene.add({0.0f, 0.12f, 0.0f, 2.0f, 4.0f});       // the pole
+  scene.add({-0.2f, -0.01f, 0.0f, 2.0f, 4.0f}, 6);  // the halo
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].bbox[0], 640 + 700 * 0.0 / 4.0, 3.0);
+  EXPECT_NEAR(objects[0].bbox[2], 640 + 700 * 0.12 / 4.0, 3.0);
+  ObstacleConfig keep_all;
+  keep_all.box_min_column_share = 0;
+  const auto untrimmed = objects_of(scene, keep_all);
+  ASSERT_EQ(untrimmed.size(), 1u);
+  EXPECT_LT(untrimmed[0].bbox[0], 640 + 700 * -0.15 / 4.0) << "the halo stretches the box";
+  EXPECT_NEAR(untrimmed[0].bbox[2], objects[0].bbox[2], 1e-9);
+}
+
+TEST(Obstacles, AClusterKeepsTheColumnsOfALowerObjectAtItsEnd) {
+  // A pole with a box half its height right beside it, one region far away: the box's columns
+  // hold half the pole's points, solid ones, and stay in the cluster's image box.
+  SyntheticScene scene;
+  scene.add({0.0f, 0.12f, 0.0f, 2.0f, 4.5f});   // the pole
+  scene.add({0.14f, 0.6f, 0.0f, 1.05f, 4.5f});  // the box
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].bbox[0], 640, 3.0);
+  EXPECT_NEAR(objects[0].bbox[2], 640 + 700 * 0.6 / 4.5, 3.0);
+}
+
 TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   // What stereo leaves along the horizon: a band 3 cm tall at head height, nothing under it.
   SyntheticScene scene;

@@ -154,6 +154,30 @@ void keep_dense_rows(const FrameContext& ctx, std::vector<int>& members, const O
   });
 }
 
+void trim_sparse_columns(const FrameContext& ctx, const std::vector<int>& members,
+                         const ObstacleConfig& config, scene::SceneObject& object) {
+  constexpr int kColumnPx = 2;  // a block column of the fused model
+  const int u0 = static_cast<int>(object.bbox[0]), u1 = static_cast<int>(object.bbox[2]);
+  const int columns = (u1 - u0 + kColumnPx - 1) / kColumnPx;
+  if (columns < 2 || members.empty()) return;
+  const auto& pts = *ctx.points;
+  std::vector<int> count(static_cast<std::size_t>(columns), 0);
+  for (int i : members) {
+    const int c = (pts[static_cast<std::size_t>(i)].pixel.x - u0) / kColumnPx;
+    if (c >= 0 && c < columns) ++count[static_cast<std::size_t>(c)];
+  }
+  std::vector<int> sorted = count;
+  const auto k = static_cast<std::size_t>(std::clamp(config.box_column_reference, 0.0f, 1.0f) *
+                                          static_cast<float>(columns - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+  const double bar = config.box_min_column_share * sorted[k];
+  int lo = 0, hi = columns - 1;
+  while (lo < hi && count[static_cast<std::size_t>(lo)] < bar) ++lo;
+  while (hi > lo && count[static_cast<std::size_t>(hi)] < bar) --hi;
+  object.bbox[0] = u0 + kColumnPx * lo;
+  object.bbox[2] = std::min(object.bbox[2], static_cast<double>(u0 + kColumnPx * (hi + 1)));
+}
+
 double fill_of_box(const std::array<double, 4>& bbox, std::size_t points) {
   constexpr double kBlockPixels = 4.0;  // the fused model's 2x2 block
   const double area = (bbox[2] - bbox[0]) * (bbox[3] - bbox[1]);

@@ -37,6 +37,13 @@ double fill_of_box(const std::array<double, 4>& bbox, std::size_t points);
 void keep_dense_rows(const FrameContext& ctx, std::vector<int>& members, const ObstacleConfig& config,
                      std::vector<float>& scratch);
 
+/// Narrows the image box of `object` (the object of the points `members`) to the 2 px columns
+/// from the first to the last that hold at least box_min_column_share of the points of its
+/// box_column_reference-quantile column: the sparse halo that stereo fattening leaves beside a
+/// pole at its depth goes. The camera-frame box stays (the points' percentiles).
+void trim_sparse_columns(const FrameContext& ctx, const std::vector<int>& members,
+                         const ObstacleConfig& config, scene::SceneObject& object);
+
 /// The camera-frame box of an object (centre +- size / 2).
 struct ObjectBox {
   Eigen::Vector3f lo, hi;

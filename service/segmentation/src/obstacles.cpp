@@ -183,6 +183,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     });
     if (2 * static_cast<std::size_t>(on_plane) >= members[r].size())
       o.object_class = scene::ObjectClass::kWall;
+    if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height)
+      trim_sparse_columns(ctx, members[r], config_, o);
     if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
                               config_.head_height_min_fill ||
                           seen_height_m(ctx, o) < config_.head_height_min_height_m))

@@ -120,6 +120,15 @@ struct ObstacleConfig {
   /// inflate the box); distance from the nearest points at this percentile.
   float extent_percentile = 0.01f;
   float distance_percentile = 0.02f;
+  /// A standing obstacle's image box ends at its first and last 2 px column (the fused model's
+  /// block) holding at least this share of the points of its box_column_reference-quantile column:
+  /// stereo fattening leaves a halo of points at a pole's depth beside it, dense next to it and
+  /// thinning out over some tens of pixels against a far background, which the points' 1 %
+  /// percentiles keep (a 20 px pole 4.6 m ahead on development seed 32 of cluttered had its
+  /// box 95 px wide: halo columns of 2-160 points beside its own of 190-340). The quantile, not
+  /// the maximum, so a few columns doubled by a feature on the object do not set the bar.
+  float box_min_column_share = 0.3f;
+  float box_column_reference = 0.9f;
   /// Lower edge above the ground at which a white cane passes under an object.
   float head_height_lower_m = 0.9f;
   /// A head-height object covers at least this share of its image box with its points (each the
