@@ -214,6 +214,23 @@ TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   ASSERT_EQ(objects_of(branch).size(), 1u);
 }
 
+TEST(Obstacles, ANarrowBlobHangingInTheAirIsNoObjectUnlessTheImagesSideCutsIt) {
+  // A dense blob 6 cm wide hanging 3 m ahead: the core of stereo noise near a person's head, no
+  // sign or branch. At the image's side a wider object is cut to as narrow a sliver: it stays.
+  SyntheticScene blob;
+  blob.add({0.5f, 0.56f, 1.5f, 1.7f, 3.0f});
+  EXPECT_TRUE(objects_of(blob).empty());
+  ObstacleConfig any_width;
+  any_width.head_height_min_width_m = 0;
+  ASSERT_EQ(objects_of(blob, any_width).size(), 1u);
+  SyntheticScene cut;
+  cut.add({-1.9f, -1.76f, 1.5f, 1.7f, 2.0f});  // x -1.83 m (column 0) to -1.76 m in view: 7 cm
+  const auto objects = objects_of(cut);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_LT(objects[0].bbox[2] - objects[0].bbox[0], 700 * 0.10 / 2.0);
+}
+
 TEST(Obstacles, ASparseHaloUnderABranchLeavesItsBoxToTheBranch) {
   // Stereo leaves points at a branch's depth under it where the background is far: a tenth of
   // the pixels of a band 0.25 m tall, hanging in the air with the branch. The branch is the rows

@@ -51,6 +51,15 @@ double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object) 
   return (object.bbox[3] - object.bbox[1]) * object.center[2] / ctx.geometry.f_px;
 }
 
+double seen_width_m(const FrameContext& ctx, const scene::SceneObject& object) {
+  return (object.bbox[2] - object.bbox[0]) * object.center[2] / ctx.geometry.f_px;
+}
+
+bool cut_by_image_side(const FrameContext& ctx, const scene::SceneObject& object) {
+  constexpr double kBlockPx = 2.0;  // the fused model's block
+  return object.bbox[0] <= kBlockPx || object.bbox[2] >= ctx.geometry.size.width - kBlockPx;
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -185,9 +194,11 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
       o.object_class = scene::ObjectClass::kWall;
     if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height)
       trim_sparse_columns(ctx, members[r], config_, o);
-    if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
-                              config_.head_height_min_fill ||
-                          seen_height_m(ctx, o) < config_.head_height_min_height_m))
+    if (o.head_height &&
+        (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
+             config_.head_height_min_fill ||
+         seen_height_m(ctx, o) < config_.head_height_min_height_m ||
+         (seen_width_m(ctx, o) < config_.head_height_min_width_m && !cut_by_image_side(ctx, o))))
       continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

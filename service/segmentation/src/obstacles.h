@@ -48,6 +48,13 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
 /// horizon, a few rows tall, reaches far in depth).
 double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object);
 
+/// The width an object is seen with: its image box's columns at its depth (m).
+double seen_width_m(const FrameContext& ctx, const scene::SceneObject& object);
+
+/// Does the object's image box reach the image's left or right side (within a 2 px block of the
+/// fused model)? Then the image cuts it, and it is seen narrower than it is.
+bool cut_by_image_side(const FrameContext& ctx, const scene::SceneObject& object);
+
 /// Trims each hanging region (before they merge) to the rows it fills (keep_dense_rows), then
 /// drops those that fill less than head_height_min_fill of their image box: the sparse halo of
 /// stereo fattening beside a trunk or a pole, hanging in the air, would otherwise join the branch

@@ -144,6 +144,13 @@ struct ObstacleConfig {
   /// extent, no true one under 0.09 m; on seeds 31-33 with the rows trimmed, 35 of 271 false ones
   /// were seen under 0.06 m tall, no true one under 0.067 m).
   float head_height_min_height_m = 0.06f;
+  /// ... and at least this wide as it is seen (its image box's columns at its depth), unless its
+  /// box reaches the image's left or right side (cut by it, it is seen narrower than it is): the
+  /// dense core of a small blob of stereo noise hanging near a person or a trunk is a few
+  /// centimetres wide (on the dev seeds 31-33, 43 of 260 false head-height detections were seen
+  /// under 0.10 m wide away from the image's sides, no true one; the 3 true ones that narrow were
+  /// cut by a side, under 1.4 m away).
+  float head_height_min_width_m = 0.10f;
   /// A hanging region's first and last image rows go while they fill less than
   /// head_height_min_fill of its width, each row's fill taken over this many of the fused
   /// model's block rows (2 px) around it: stereo leaves a sparse halo at a branch's depth under
