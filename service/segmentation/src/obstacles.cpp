@@ -192,7 +192,9 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     });
     if (2 * static_cast<std::size_t>(on_plane) >= members[r].size())
       o.object_class = scene::ObjectClass::kWall;
-    if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height)
+    // A merged cluster's end may be a lower object beside a taller one, holding fewer points a
+    // column than the cluster's typical column but solid: only a single region's box is trimmed.
+    if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height && regions.region_parts[r] == 1)
       trim_sparse_columns(ctx, members[r], config_, o);
     if (o.head_height &&
         (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <

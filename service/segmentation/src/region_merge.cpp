@@ -72,6 +72,7 @@ int find_root(std::vector<int>& parent, int k) {
 
 void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, UDisparityRegions& regions) {
   const auto r_count = static_cast<std::size_t>(regions.count);
+  regions.region_parts.assign(r_count, 1);
   if (r_count < 2) return;
   const auto& pts = *ctx.points;
   std::vector<Box3> boxes(r_count);
@@ -122,6 +123,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
         parent[b] = static_cast<int>(a);
         regions.region_hanging[a] = regions.region_hanging[a] != 0 && regions.region_hanging[b] != 0;
         plane[a] = plane[a] != 0 || plane[b] != 0;
+        regions.region_parts[a] += regions.region_parts[b];
         boxes[a].add(B);
         boxes[b] = Box3{};
         merged = true;
@@ -130,6 +132,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
   }
   std::vector<int> index(r_count, -1);
   std::vector<std::uint8_t> hanging, walls;
+  std::vector<int> parts;
   int count = 0;
   for (std::size_t r = 0; r < r_count; ++r) {
     const auto root = static_cast<std::size_t>(find_root(parent, static_cast<int>(r)));
@@ -137,6 +140,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
       index[root] = count++;
       hanging.push_back(regions.region_hanging[root]);
       walls.push_back(wall[root]);
+      parts.push_back(regions.region_parts[root]);
     }
     index[r] = index[root];
   }
@@ -145,6 +149,7 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
   }
   regions.region_hanging = std::move(hanging);
   regions.region_wall = std::move(walls);
+  regions.region_parts = std::move(parts);
   regions.count = count;
 }
 

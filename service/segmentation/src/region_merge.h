@@ -13,7 +13,8 @@
 namespace sov::segmentation {
 
 /// Merges the regions of `regions` in place: point_region then holds the merged indices
-/// 0..count-1, region_hanging the merged regions' layer.
+/// 0..count-1, region_hanging the merged regions' layer, region_parts how many regions each was
+/// merged from.
 void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, UDisparityRegions& regions);
 
 }  // namespace sov::segmentation

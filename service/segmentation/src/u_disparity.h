@@ -30,6 +30,8 @@ struct UDisparityRegions {
   /// hidden by something nearer: the end of a sign seen over a bin before it)
   std::vector<std::uint8_t> region_hanging;
   std::vector<std::uint8_t> region_wall;  ///< per region: 1 for a wall plane (wall_planes.h)
+  /// per region, after merge_close_regions: how many regions it was merged from (1: none merged)
+  std::vector<int> region_parts;
   int count = 0;
 };
 

@@ -120,7 +120,8 @@ struct ObstacleConfig {
   /// inflate the box); distance from the nearest points at this percentile.
   float extent_percentile = 0.01f;
   float distance_percentile = 0.02f;
-  /// A standing obstacle's image box ends at its first and last 2 px column (the fused model's
+  /// A standing obstacle's image box (one not merged from several regions) ends at its first and
+  /// last 2 px column (the fused model's
   /// block) holding at least this share of the points of its box_column_reference-quantile column:
   /// stereo fattening leaves a halo of points at a pole's depth beside it, dense next to it and
   /// thinning out over some tens of pixels against a far background, which the points' 1 %
