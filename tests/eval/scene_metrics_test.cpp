@@ -354,6 +354,22 @@ TEST(IdentityTracker, CountsIdChangesExceptThroughMergedClusters) {
   EXPECT_NEAR(tracker.switches_per_100(), 200.0 / 11.0, 1e-12);
 }
 
+TEST(IdentityTracker, AClusterMatchedOneToOneStillCountsItsOwnObjectsSwitches) {
+  // The large crate's detection holds the small one beside it: the small one is recalled through
+  // the cluster, the large one keeps its one-to-one match and a change of its id is a switch.
+  const std::vector<TruthObject> gt = {truth(1, ObjectClass::kObstacle, {0, 0, 80, 100}),
+                                       truth(2, ObjectClass::kObstacle, {80, 20, 100, 100})};
+  IdentityTracker tracker;
+  auto frame = [&](std::vector<scene::SceneObject> dets) {
+    tracker.add(gt, dets, match_detections(gt, dets, MatchRule{}));
+  };
+  frame({object(5, ObjectClass::kObstacle, {0, 0, 80, 100}),
+         object(6, ObjectClass::kObstacle, {80, 20, 100, 100})});
+  frame({object(7, ObjectClass::kObstacle, {0, 0, 92, 100})});  // 1: 5 -> 7; 2 through the cluster
+  EXPECT_EQ(tracker.tracked_object_frames(), 4);
+  EXPECT_EQ(tracker.switches(), 1);
+}
+
 TEST(NegativeScore, StrictRecallKeepsShallowPitsAndTheFirstDetectionDistance) {
   std::vector<TruthObject> gt = {truth(1, ObjectClass::kNegative, {0, 0, 10, 10}),
                                  truth(2, ObjectClass::kNegative, {20, 0, 30, 10})};

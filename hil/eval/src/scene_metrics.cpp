@@ -295,8 +295,9 @@ void IdentityTracker::add(const std::vector<TruthObject>& truth,
     const int d = match.truth_detection[t];
     if (!truth[t].care || d < 0) continue;
     ++tracked_;
-    const Last now{detections[static_cast<std::size_t>(d)].id,
-                   static_cast<bool>(match.detection_merged[static_cast<std::size_t>(d)])};
+    // Through a merged cluster: the truth objects it recalled, not the one a cluster matched
+    // one-to-one holds (its id is still that object's to keep).
+    const Last now{detections[static_cast<std::size_t>(d)].id, static_cast<bool>(match.truth_merged[t])};
     const auto it = last_.find(truth[t].object.id);
     if (it != last_.end() && it->second.detection_id != now.detection_id && !it->second.merged &&
         !now.merged) {
