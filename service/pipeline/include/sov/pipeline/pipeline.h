@@ -23,12 +23,13 @@ namespace sov::pipeline {
 
 /// The fusion keeps its model this much deeper (m) than the scene's volume reaches ahead: a point
 /// needs the fusion's min_confidence frames (5) before the segmentation sees it, 0.47 m of walking
-/// at 1.4 m/s and 15 fps, and under a pitched head the fusion's camera-frame box cuts the low part
-/// of an object at the volume's front (camera height x sin(pitch) nearer: 0.4 m at 15 deg). With
-/// the same 5 m for both, an object entering the volume went undetected for its first 4-6 frames:
-/// 123 of the 477 obstacles missed on the development seeds 31-33 were 4.7 m away or more and had
-/// no detection at all.
-inline constexpr float kFusionDepthMarginM = 1.0f;
+/// at 1.4 m/s and 15 fps. With the same 5 m for both, an object entering the volume went undetected
+/// for its first 4-6 frames: 123 of the 477 obstacles missed on the development seeds 31-33 were
+/// 4.7 m away or more and had no detection at all. A whole metre (for the pitched head's
+/// camera-frame box too) found as many, but let walls just beyond the volume in, measured inside
+/// it by the stereo's +-0.26 m at 5 m: wall_shoreline dev seed 33 precision 0.85 at 1 m, 0.90 at
+/// 0.5 m (0.90 without a margin).
+inline constexpr float kFusionDepthMarginM = 0.5f;
 
 /// The fusion's defaults with its model's box kFusionDepthMarginM deeper than a scene volume
 /// forward_m ahead.
