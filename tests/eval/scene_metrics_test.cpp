@@ -356,7 +356,9 @@ TEST(IdentityTracker, CountsIdChangesExceptThroughMergedClusters) {
 
 TEST(IdentityTracker, AClusterMatchedOneToOneStillCountsItsOwnObjectsSwitches) {
   // The large crate's detection holds the small one beside it: the small one is recalled through
-  // the cluster, the large one keeps its one-to-one match and a change of its id is a switch.
+  // the cluster, the large one keeps its one-to-one match and a change of its id is a switch. The
+  // small one is not tracked through its neighbour's detection: its own id, before and after, is
+  // compared as across a frame it was missed in.
   const std::vector<TruthObject> gt = {truth(1, ObjectClass::kObstacle, {0, 0, 80, 100}),
                                        truth(2, ObjectClass::kObstacle, {80, 20, 100, 100})};
   IdentityTracker tracker;
@@ -365,9 +367,11 @@ TEST(IdentityTracker, AClusterMatchedOneToOneStillCountsItsOwnObjectsSwitches) {
   };
   frame({object(5, ObjectClass::kObstacle, {0, 0, 80, 100}),
          object(6, ObjectClass::kObstacle, {80, 20, 100, 100})});
-  frame({object(7, ObjectClass::kObstacle, {0, 0, 92, 100})});  // 1: 5 -> 7; 2 through the cluster
-  EXPECT_EQ(tracker.tracked_object_frames(), 4);
-  EXPECT_EQ(tracker.switches(), 1);
+  frame({object(7, ObjectClass::kObstacle, {0, 0, 92, 100})});  // 1: 5 -> 7; 2 not tracked
+  frame({object(7, ObjectClass::kObstacle, {0, 0, 80, 100}),
+         object(8, ObjectClass::kObstacle, {80, 20, 100, 100})});
+  EXPECT_EQ(tracker.tracked_object_frames(), 5);
+  EXPECT_EQ(tracker.switches(), 2) << "1: 5 -> 7, 2: 6 -> 8 across the frame it was in 1's cluster";
 }
 
 TEST(NegativeScore, StrictRecallKeepsShallowPitsAndTheFirstDetectionDistance) {

@@ -291,9 +291,17 @@ void ObstacleScore::add(const std::vector<TruthObject>& truth,
 
 void IdentityTracker::add(const std::vector<TruthObject>& truth,
                           const std::vector<scene::SceneObject>& detections, const FrameMatch& match) {
+  // The detections matched one-to-one: a cluster among them carries its own object's id; the
+  // others it recalls are not tracked through it (their ids are not its to keep or to lose).
+  std::vector<bool> one_to_one(detections.size(), false);
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    if (match.truth_detection[t] >= 0 && !match.truth_merged[t])
+      one_to_one[static_cast<std::size_t>(match.truth_detection[t])] = true;
+  }
   for (std::size_t t = 0; t < truth.size(); ++t) {
     const int d = match.truth_detection[t];
     if (!truth[t].care || d < 0) continue;
+    if (match.truth_merged[t] && one_to_one[static_cast<std::size_t>(d)]) continue;
     ++tracked_;
     // Through a merged cluster: the truth objects it recalled, not the one a cluster matched
     // one-to-one holds (its id is still that object's to keep).
