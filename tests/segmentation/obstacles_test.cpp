@@ -165,6 +165,37 @@ TEST(Obstacles, ASparseHaloHangingBesideAPoleIsNoObject) {
   EXPECT_TRUE(all[0].head_height);
 }
 
+TEST(Obstacles, AStandingPolesBoxLeavesOutTheSparseHaloBesideIt) {
+  // A 0.12 m pole 4 m ahead (21 px) with the halo of stereo fattening over 0.2 m (35 px) on its
+  // left at its depth, a sixth as dense: one region, whose points' 1 % percentiles span the halo.
+  SyntheticScene scene;
+  scene.add({0.0f, 0.12f, 0.0f, 2.0f, 4.0f});       // the pole
+  scene.add({-0.2f, -0.01f, 0.0f, 2.0f, 4.0f}, 6);  // the halo
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].bbox[0], 640 + 700 * 0.0 / 4.0, 3.0);
+  EXPECT_NEAR(objects[0].bbox[2], 640 + 700 * 0.12 / 4.0, 3.0);
+  ObstacleConfig keep_all;
+  keep_all.box_min_column_share = 0;
+  const auto untrimmed = objects_of(scene, keep_all);
+  ASSERT_EQ(untrimmed.size(), 1u);
+  EXPECT_LT(untrimmed[0].bbox[0], 640 + 700 * -0.15 / 4.0) << "the halo stretches the box";
+  EXPECT_NEAR(untrimmed[0].bbox[2], objects[0].bbox[2], 1e-9);
+}
+
+TEST(Obstacles, AClusterKeepsTheColumnsOfALowerObjectAtItsEnd) {
+  // A pole with a box half its height right beside it, one region far away: the box's columns
+  // hold half the pole's points, solid ones, and stay in the cluster's image box.
+  SyntheticScene scene;
+  scene.add({0.0f, 0.12f, 0.0f, 2.0f, 4.5f});   // the pole
+  scene.add({0.14f, 0.6f, 0.0f, 1.05f, 4.5f});  // the box
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].bbox[0], 640, 3.0);
+  EXPECT_NEAR(objects[0].bbox[2], 640 + 700 * 0.6 / 4.5, 3.0);
+}
+
 TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   // What stereo leaves along the horizon: a band 3 cm tall at head height, nothing under it.
   SyntheticScene scene;
@@ -181,6 +212,23 @@ TEST(Obstacles, AStreakAFewRowsTallHangingInTheAirIsNoObject) {
   branch.add({-0.5f, 0.5f, 1.45f, 1.55f, 3.0f});
   branch.occlude();
   ASSERT_EQ(objects_of(branch).size(), 1u);
+}
+
+TEST(Obstacles, ANarrowBlobHangingInTheAirIsNoObjectUnlessTheImagesSideCutsIt) {
+  // A dense blob 6 cm wide hanging 3 m ahead: the core of stereo noise near a person's head, no
+  // sign or branch. At the image's side a wider object is cut to as narrow a sliver: it stays.
+  SyntheticScene blob;
+  blob.add({0.5f, 0.56f, 1.5f, 1.7f, 3.0f});
+  EXPECT_TRUE(objects_of(blob).empty());
+  ObstacleConfig any_width;
+  any_width.head_height_min_width_m = 0;
+  ASSERT_EQ(objects_of(blob, any_width).size(), 1u);
+  SyntheticScene cut;
+  cut.add({-1.9f, -1.76f, 1.5f, 1.7f, 2.0f});  // x -1.83 m (column 0) to -1.76 m in view: 7 cm
+  const auto objects = objects_of(cut);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_TRUE(objects[0].head_height);
+  EXPECT_LT(objects[0].bbox[2] - objects[0].bbox[0], 700 * 0.10 / 2.0);
 }
 
 TEST(Obstacles, ASparseHaloUnderABranchLeavesItsBoxToTheBranch) {

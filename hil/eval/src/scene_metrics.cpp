@@ -185,10 +185,14 @@ FrameMatch match_detections(const std::vector<TruthObject>& truth,
     decide(p.d, truth[p.t].care);
   }
 
-  // The merge allowance: a deliberately merged cluster of several truth objects.
+  // The merge allowance: a deliberately merged cluster of several truth objects. An obstacle taken
+  // one-to-one above is a cluster too when it holds truth objects no detection matched: its box
+  // fitting the cluster's largest member must not leave the others it holds missed, when a looser
+  // box over the same cluster would have recalled them all. A wall matched to a wall is no
+  // cluster (the segmentation never merges a wall with what stands before it: an object inside a
+  // wall's box that no detection matched is one it missed).
   if (rule.merge_allowance) {
     for (std::size_t d = 0; d < detections.size(); ++d) {
-      if (decided[d]) continue;
       const Box db = box_of(detections[d]);
       std::vector<std::size_t> held;
       Box around;
@@ -201,6 +205,14 @@ FrameMatch match_detections(const std::vector<TruthObject>& truth,
         cared = cared || truth[t].care;
       }
       if (held.size() < 2 || box_iou(db, around) < rule.min_iou) continue;
+      if (decided[d]) {
+        if (detections[d].object_class == scene::ObjectClass::kWall) continue;
+        const bool recalls =
+            std::any_of(held.begin(), held.end(), [&](std::size_t t) { return m.truth_detection[t] < 0; });
+        // Every object it holds has its own match: a one-to-one match only. (Its own truth object
+        // is among those it holds: IoU >= 0.5 puts at least half of that box inside.)
+        if (!recalls) continue;
+      }
       decide(d, cared);
       m.detection_merged[d] = true;
       for (std::size_t t : held) {
@@ -279,12 +291,21 @@ void ObstacleScore::add(const std::vector<TruthObject>& truth,
 
 void IdentityTracker::add(const std::vector<TruthObject>& truth,
                           const std::vector<scene::SceneObject>& detections, const FrameMatch& match) {
+  // The detections matched one-to-one: a cluster among them carries its own object's id; the
+  // others it recalls are not tracked through it (their ids are not its to keep or to lose).
+  std::vector<bool> one_to_one(detections.size(), false);
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    if (match.truth_detection[t] >= 0 && !match.truth_merged[t])
+      one_to_one[static_cast<std::size_t>(match.truth_detection[t])] = true;
+  }
   for (std::size_t t = 0; t < truth.size(); ++t) {
     const int d = match.truth_detection[t];
     if (!truth[t].care || d < 0) continue;
+    if (match.truth_merged[t] && one_to_one[static_cast<std::size_t>(d)]) continue;
     ++tracked_;
-    const Last now{detections[static_cast<std::size_t>(d)].id,
-                   static_cast<bool>(match.detection_merged[static_cast<std::size_t>(d)])};
+    // Through a merged cluster: the truth objects it recalled, not the one a cluster matched
+    // one-to-one holds (its id is still that object's to keep).
+    const Last now{detections[static_cast<std::size_t>(d)].id, static_cast<bool>(match.truth_merged[t])};
     const auto it = last_.find(truth[t].object.id);
     if (it != last_.end() && it->second.detection_id != now.detection_id && !it->second.merged &&
         !now.merged) {

@@ -58,6 +58,15 @@ double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object) 
   return (object.bbox[3] - object.bbox[1]) * object.center[2] / ctx.geometry.f_px;
 }
 
+double seen_width_m(const FrameContext& ctx, const scene::SceneObject& object) {
+  return (object.bbox[2] - object.bbox[0]) * object.center[2] / ctx.geometry.f_px;
+}
+
+bool cut_by_image_side(const FrameContext& ctx, const scene::SceneObject& object) {
+  constexpr double kBlockPx = 2.0;  // the fused model's block
+  return object.bbox[0] <= kBlockPx || object.bbox[2] >= ctx.geometry.size.width - kBlockPx;
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -190,9 +199,15 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     });
     if (2 * static_cast<std::size_t>(on_plane) >= members[r].size())
       o.object_class = scene::ObjectClass::kWall;
-    if (o.head_height && (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
-                              config_.head_height_min_fill ||
-                          seen_height_m(ctx, o) < config_.head_height_min_height_m))
+    // A merged cluster's end may be a lower object beside a taller one, holding fewer points a
+    // column than the cluster's typical column but solid: only a single region's box is trimmed.
+    if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height && regions.region_parts[r] == 1)
+      trim_sparse_columns(ctx, members[r], config_, o);
+    if (o.head_height &&
+        (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
+             config_.head_height_min_fill ||
+         seen_height_m(ctx, o) < config_.head_height_min_height_m ||
+         (seen_width_m(ctx, o) < config_.head_height_min_width_m && !cut_by_image_side(ctx, o))))
       continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

@@ -142,6 +142,16 @@ struct ObstacleConfig {
   /// inflate the box); distance from the nearest points at this percentile.
   float extent_percentile = 0.01f;
   float distance_percentile = 0.02f;
+  /// A standing obstacle's image box (one not merged from several regions) ends at its first and
+  /// last 2 px column (the fused model's
+  /// block) holding at least this share of the points of its box_column_reference-quantile column:
+  /// stereo fattening leaves a halo of points at a pole's depth beside it, dense next to it and
+  /// thinning out over some tens of pixels against a far background, which the points' 1 %
+  /// percentiles keep (a 20 px pole 4.6 m ahead on development seed 32 of cluttered had its
+  /// box 95 px wide: halo columns of 2-160 points beside its own of 190-340). The quantile, not
+  /// the maximum, so a few columns doubled by a feature on the object do not set the bar.
+  float box_min_column_share = 0.3f;
+  float box_column_reference = 0.9f;
   /// Lower edge above the ground at which a white cane passes under an object.
   float head_height_lower_m = 0.9f;
   /// A head-height object covers at least this share of its image box with its points (each the
@@ -157,6 +167,13 @@ struct ObstacleConfig {
   /// extent, no true one under 0.09 m; on seeds 31-33 with the rows trimmed, 35 of 271 false ones
   /// were seen under 0.06 m tall, no true one under 0.067 m).
   float head_height_min_height_m = 0.06f;
+  /// ... and at least this wide as it is seen (its image box's columns at its depth), unless its
+  /// box reaches the image's left or right side (cut by it, it is seen narrower than it is): the
+  /// dense core of a small blob of stereo noise hanging near a person or a trunk is a few
+  /// centimetres wide (on the dev seeds 31-33, 43 of 260 false head-height detections were seen
+  /// under 0.10 m wide away from the image's sides, no true one; the 3 true ones that narrow were
+  /// cut by a side, under 1.4 m away).
+  float head_height_min_width_m = 0.10f;
   /// A hanging region's first and last image rows go while they fill less than
   /// head_height_min_fill of its width, each row's fill taken over this many of the fused
   /// model's block rows (2 px) around it: stereo leaves a sparse halo at a branch's depth under
