@@ -418,6 +418,94 @@ TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
   EXPECT_EQ(none.count, 0);
 }
 
+/// The walls extract_walls finds in the scene (occluded: what the camera sees).
+WallPoints walls_of(SyntheticScene& scene, const ObstacleConfig& config = {}) {
+  scene.occlude();
+  const FrameContext ctx = scene.context();
+  return extract_walls(ctx, select_obstacle_points(ctx, config, SceneVolume{}), config);
+}
+
+/// How many walls extract_walls finds in a scene `build` makes.
+template <typename Build>
+int wall_count(const Build& build, const ObstacleConfig& config = {}) {
+  SyntheticScene scene;
+  build(scene);
+  return walls_of(scene, config).count;
+}
+
+TEST(WallPlanes, AWallCutByTheImageSideIsAWallThoughNarrowInViewAndTheCrateBeforeItAnObstacle) {
+  // The wall beside the path from where it leaves the image's right side (1.75 m) to where it
+  // ends 1.15 m on, under wall_min_width_m; a crate 0.3 m before it touches it in the U-disparity.
+  const auto build = [](SyntheticScene& scene) {
+    scene.add_side_wall(1.6f, 0.0f, 2.9f, 0.0f, 2.2f);
+    scene.add({0.8f, 1.3f, 0.0f, 0.6f, 2.2f});  // the crate's front face
+  };
+  SyntheticScene scene;
+  build(scene);
+  const WallPoints walls = walls_of(scene);
+  ASSERT_EQ(walls.count, 1);
+  for (const Eigen::Vector3f& e : {walls.ends[0].first, walls.ends[0].second}) EXPECT_NEAR(e.x(), 1.6, 0.05);
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(objects[0].center[2], 2.2, 1e-3);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[1].center[0], 1.6, 0.06);
+  // Without the cut rule it is too narrow: no wall plane.
+  ObstacleConfig uncut;
+  uncut.wall_cut_min_width_m = 100;
+  EXPECT_EQ(wall_count(build, uncut), 0);
+}
+
+TEST(WallPlanes, AStripOfWallInMidViewACrateCutByTheImageSideAndAFaceAcrossAreNoWalls) {
+  // The same 1.15 m of wall, 3.0-4.15 m ahead: it ends in the view at both ends, too narrow.
+  SyntheticScene strip;
+  strip.add_side_wall(1.6f, 3.0f, 4.15f, 0.0f, 2.2f);
+  EXPECT_EQ(walls_of(strip).count, 0);
+  // The long side of a crate 1.2 m tall 2.2 m to the right, from where it leaves the image's
+  // right side (2.4 m) to 3.6 m: no slice is wall_cut_min_height_m tall.
+  const auto crate_side = [](SyntheticScene& scene) { scene.add_side_wall(2.2f, 0.0f, 3.6f, 0.0f, 1.2f); };
+  EXPECT_EQ(wall_count(crate_side), 0);
+  ObstacleConfig low;  // the height bar is what keeps it an obstacle
+  low.wall_cut_min_height_m = 0.8f;
+  EXPECT_EQ(wall_count(crate_side, low), 1);
+  // A line across the path that reaches the image's side at its far end is no cut wall: a face
+  // 1.0 m wide ahead, its right end leaving the image.
+  SyntheticScene across;
+  across.add({1.0f, 3.0f, 0.0f, 2.2f, 2.0f});
+  EXPECT_EQ(walls_of(across).count, 0);
+}
+
+TEST(WallPlanes, TwoTallThingsAGapApartOnALineCutByTheImageSideAreNoWall) {
+  // Two panels on one line beside the path, each 0.4 m long (the first leaving the image's right
+  // side at 1.75 m), 0.4 m apart: one run of slices, over wall_cut_min_width_m of tall slices in
+  // all (each panel may cover three 0.2 m slices), but no surface.
+  const auto build = [](SyntheticScene& scene) {
+    scene.add_side_wall(1.6f, 0.0f, 2.15f, 0.0f, 2.2f);
+    scene.add_side_wall(1.6f, 2.55f, 2.95f, 0.0f, 2.2f);
+  };
+  EXPECT_EQ(wall_count(build), 0);
+  ObstacleConfig narrow;  // each panel alone is a cut wall this narrow
+  narrow.wall_cut_min_width_m = 0.4f;
+  EXPECT_EQ(wall_count(build, narrow), 1);
+}
+
+TEST(WallPlanes, ACutStripAlongAWallFoundIsThatWallNoSecondOne) {
+  // The wall beside the path, and 0.25 m behind it a strip of stereo's depth smear from the
+  // image's right side 1.3 m on (not occluded: stereo put it there).
+  const auto walls_with = [](const ObstacleConfig& config) {
+    SyntheticScene scene;
+    scene.add_side_wall(1.6f, 0.0f, 6.0f, 0.0f, 2.2f);
+    scene.add_side_wall(1.85f, 0.0f, 3.3f, 0.0f, 2.2f);
+    const FrameContext ctx = scene.context();
+    return extract_walls(ctx, select_obstacle_points(ctx, config, SceneVolume{}), config).count;
+  };
+  EXPECT_EQ(walls_with(ObstacleConfig{}), 1);
+  ObstacleConfig apart;  // without the rule the strip is a cut wall of its own
+  apart.wall_cut_apart_m = 0;
+  EXPECT_EQ(walls_with(apart), 2);
+}
+
 TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {
   SyntheticScene scene;
   scene.add({-0.5f, -0.1f, 0.0f, 1.7f, 3.0f, true});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <tuple>
@@ -22,6 +23,7 @@ constexpr int kMaxBins = 256;
 
 struct TopPoint {
   float l, f, h;  ///< lateral, forward, height (heading frame)
+  bool at_side;   ///< its pixel within wall_cut_side_px of the image's left or right side
 };
 
 /// A line n . (l, f) = c of the top view with the wall's extent t0..t1 along d = (-n.f, n.l).
@@ -60,25 +62,32 @@ std::size_t count_inliers(const std::vector<TopPoint>& sample, float tol, const 
 /// wall_min_height_m tall (their lowest to highest inlier) cover at least wall_min_width_m of one
 /// run of slices along the line (gaps under kMaxRunGapM); the slices that are not tall (the strip
 /// over a box before the wall, the near end cut by the image) belong to the run but do not count.
-/// A trunk with its branch has one tall slice, however long the branch. t0, t1 are set to the
-/// run's ends.
+/// A trunk with its branch has one tall slice, however long the branch. A run whose end nearer
+/// the camera reaches the image's left or right side is a wall cut by it (it goes on out of view
+/// towards the wearer): its slices at least wall_cut_min_height_m tall need cover only
+/// wall_cut_min_width_m (`by_cut` says so). t0, t1 are set to the run's ends.
 bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleConfig& config, WallLine& line,
-                 std::vector<float>& along, std::vector<float>& heights) {
+                 std::vector<float>& along, std::vector<float>& heights, std::vector<std::uint8_t>& sides,
+                 bool& by_cut) {
   along.clear();
   heights.clear();
+  sides.clear();
   float t_min = std::numeric_limits<float>::max(), t_max = std::numeric_limits<float>::lowest();
   for (const TopPoint& p : sample) {
     if (line.distance(p.l, p.f) >= tol) continue;
     along.push_back(line.along(p.l, p.f));
     heights.push_back(p.h);
+    sides.push_back(p.at_side ? 1 : 0);
     t_min = std::min(t_min, along.back());
     t_max = std::max(t_max, along.back());
   }
+  by_cut = false;
   if (along.size() < 2) return false;
   const int bins = std::min(kMaxBins, static_cast<int>((t_max - t_min) / kBinM) + 1);
   struct Slice {
     int n = 0;
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    bool at_side = false;
   };
   std::vector<Slice> slices(static_cast<std::size_t>(bins));
   for (std::size_t k = 0; k < along.size(); ++k) {
@@ -87,29 +96,57 @@ bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleC
     ++s.n;
     s.lo = std::min(s.lo, heights[k]);
     s.hi = std::max(s.hi, heights[k]);
+    s.at_side = s.at_side || sides[k] != 0;
   }
   const int max_gap = static_cast<int>(kMaxRunGapM / kBinM);
+  // The best run (most tall slices) of those wide enough: wall_min_width_m of tall slices, or, cut
+  // by the image's side, wall_cut_min_width_m of adjacent slices wall_cut_min_height_m tall (one
+  // surface, not two trees or people a gap apart on one line).
   int best_first = -1, best_last = -1, best_tall = 0;
-  int first = -1, tall = 0, last_occupied = -1;
+  int first = -1, tall = 0, cut_tall = 0, cut_stretch = 0, last_occupied = -1;
+  const auto point_at = [&](float t) {
+    return Eigen::Vector2f(line.c * line.nl - t * line.nf, line.c * line.nf + t * line.nl);
+  };
+  // Cut: a slice at the image's side within max_gap + 1 slices of the run's end nearer the camera
+  // (the wall goes on out of view towards the wearer; a line across the path that ends at the
+  // image's side far off, over the wall beside it, is no cut wall).
+  const auto cut_at_near_end = [&] {
+    const float t_first = t_min + static_cast<float>(first) * kBinM,
+                t_last = t_min + static_cast<float>(last_occupied + 1) * kBinM;
+    const bool first_nearer = point_at(t_first).norm() <= point_at(t_last).norm();
+    for (int k = 0; k <= max_gap + 1; ++k) {
+      const int b = first_nearer ? first + k : last_occupied - k;
+      if (b < first || b > last_occupied) break;
+      if (slices[static_cast<std::size_t>(b)].at_side) return true;
+    }
+    return false;
+  };
   const auto close_run = [&] {
-    if (first >= 0 && tall > best_tall) best_first = first, best_last = last_occupied, best_tall = tall;
+    if (first < 0) return;
+    const bool wide =
+        static_cast<float>(tall) * kBinM >= config.wall_min_width_m ||
+        (static_cast<float>(cut_tall) * kBinM >= config.wall_cut_min_width_m && cut_at_near_end());
+    if (wide && tall > best_tall) best_first = first, best_last = last_occupied, best_tall = tall;
+    if (wide && tall == best_tall && first == best_first)
+      by_cut = static_cast<float>(tall) * kBinM < config.wall_min_width_m;
   };
   for (int b = 0; b < bins; ++b) {
     const Slice& s = slices[static_cast<std::size_t>(b)];
     if (s.n == 0) continue;
-    if (last_occupied < 0 || b - last_occupied - 1 > max_gap) close_run(), first = b, tall = 0;
+    if (last_occupied < 0 || b - last_occupied - 1 > max_gap)
+      close_run(), first = b, tall = 0, cut_tall = 0, cut_stretch = 0;
+    if (b != last_occupied + 1) cut_stretch = 0;
     last_occupied = b;
     if (s.n >= 2 && s.hi - s.lo >= config.wall_min_height_m) ++tall;
+    cut_stretch = s.n >= 2 && s.hi - s.lo >= config.wall_cut_min_height_m ? cut_stretch + 1 : 0;
+    cut_tall = std::max(cut_tall, cut_stretch);
   }
   close_run();
-  if (static_cast<float>(best_tall) * kBinM < config.wall_min_width_m) return false;
+  if (best_first < 0) return false;
   line.t0 = t_min + static_cast<float>(best_first) * kBinM;
   line.t1 = t_min + static_cast<float>(best_last + 1) * kBinM;
   // Seen across the line of sight: the depth smear of a pole along its viewing ray is a tall,
   // wide "surface" in the top view that covers next to no width of the view.
-  const auto point_at = [&](float t) {
-    return Eigen::Vector2f(line.c * line.nl - t * line.nf, line.c * line.nf + t * line.nl);
-  };
   const Eigen::Vector2f a = point_at(line.t0), b = point_at(line.t1);
   const float across =
       std::abs(a.x() * b.y() - a.y() * b.x()) / std::max(1e-3f, 0.5f * (a.norm() + b.norm()));
@@ -131,14 +168,18 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
   const std::size_t stride = std::max<std::size_t>(1, candidates / kMaxSamples);
   std::vector<TopPoint> sample;
   std::size_t seen = 0;
+  const int side_px = config.wall_cut_side_px, width_px = ctx.geometry.size.width;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0 || seen++ % stride != 0) continue;
-    sample.push_back({right.dot(pts[i].p_cam), forward.dot(pts[i].p_cam), ctx.height[i]});
+    const int u = pts[i].pixel.x;
+    sample.push_back({right.dot(pts[i].p_cam), forward.dot(pts[i].p_cam), ctx.height[i],
+                      width_px > 0 && (u < side_px || u >= width_px - side_px)});
   }
   const float tol = config.wall_inlier_m;
   std::minstd_rand rng(1);  // deterministic: the same frame gives the same walls
   std::vector<WallLine> walls;
   std::vector<float> along, heights;
+  std::vector<std::uint8_t> sides;
   std::vector<std::pair<std::size_t, WallLine>> lines;
   std::vector<WallLine> checked;
   while (static_cast<int>(walls.size()) < kMaxWalls && sample.size() >= 2) {
@@ -175,7 +216,19 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       });
       if (duplicate) continue;
       checked.push_back(line);
-      if (wall_extent(sample, tol, config, line, along, heights)) found = line;
+      bool by_cut = false;
+      if (!wall_extent(sample, tol, config, line, along, heights, sides, by_cut)) continue;
+      // A cut wall along one found (the near strip of the same wall its line missed, a depth smear
+      // behind it) is that wall, no second one.
+      const float tm = 0.5f * (line.t0 + line.t1);
+      const float ml = line.c * line.nl - tm * line.nf, mf = line.c * line.nf + tm * line.nl;
+      const float cos_apart = std::cos(config.wall_cut_apart_deg * std::numbers::pi_v<float> / 180.0f);
+      if (by_cut && std::any_of(walls.begin(), walls.end(), [&](const WallLine& w) {
+            return std::abs(w.nl * line.nl + w.nf * line.nf) >= cos_apart &&
+                   w.distance(ml, mf) < config.wall_cut_apart_m;
+          }))
+        continue;
+      found = line;
     }
     if (!found) break;
     const WallLine best = *found;

@@ -3,7 +3,9 @@
 // by RANSAC over a subsample of the obstacle points, each candidate refitted to its inliers and the
 // best distinct lines checked in turn. A line is a wall when its inliers, in 0.2 m slices along it,
 // are a surface: the slices at least wall_min_height_m tall cover at least wall_min_width_m of one
-// contiguous run (a trunk and its long branch in one plane are not), and the run's ends span at
+// contiguous run (a trunk and its long branch in one plane are not; a run whose near end the
+// image's side cuts needs only wall_cut_min_width_m of slices wall_cut_min_height_m tall, the
+// wall beside the path seen between the image's side and a box before it), and the run's ends span at
 // least wall_min_view_width_m across the line of sight (a pole's depth smear along its viewing ray
 // is not). Their points become regions of their own, so a bin or a box standing against a wall
 // (one component with it in the U-disparity) stays an object of its own, a sign sticking out of

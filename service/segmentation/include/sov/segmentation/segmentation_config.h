@@ -191,6 +191,22 @@ struct ObstacleConfig {
   /// Points within this of a wall's plane are the wall's (wall_planes.h): the strip of a box
   /// standing against it goes with the wall.
   float wall_inlier_m = 0.10f;
+  /// A wall plane that reaches the image's left or right side (a point within wall_cut_side_px
+  /// of it) is cut by it and goes on out of view: the wall beside the path, seen from its near
+  /// end at the image's side to where a box before it or its end hides it, shows 1.0-1.2 m of
+  /// full-height slices (wall_shoreline, street, stairs_down on the dev seeds: 37 of 56 walls
+  /// classed obstacle). Such a one needs only wall_cut_min_width_m of adjacent slices (one
+  /// surface, not two trunks a gap apart on one line) at least wall_cut_min_height_m tall: taller
+  /// than a box or a bin (at most 1.2 m) can be. Only where the image cuts the run's end nearer the
+  /// camera: a face across the path that leaves the image far off is no wall going on out of view.
+  int wall_cut_side_px = 16;
+  float wall_cut_min_width_m = 0.8f;
+  float wall_cut_min_height_m = 1.5f;
+  /// A cut wall within wall_cut_apart_deg of the direction of a wall found before it and its
+  /// middle within wall_cut_apart_m of that wall's line is that wall (the near strip its line
+  /// missed, stereo's depth smear behind it: stairs_down seed 31 had two such false walls).
+  float wall_cut_apart_deg = 15.0f;
+  float wall_cut_apart_m = 0.5f;
   /// Dynamic when at least this share of the object's points are dynamic.
   float dynamic_share = 0.3f;
   /// An object keeps the previous id most of its points had when at least this share of its
