@@ -516,6 +516,54 @@ TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {
   EXPECT_FALSE(objects[1].dynamic);
 }
 
+/// Adds a box's front face at depth z whose points scatter evenly in depth over z +- spread (four
+/// levels over each 2x2 of blocks: the depth noise of stereo at that range).
+void add_noisy_face(SyntheticScene& scene, FrontBox b, float spread) {
+  const std::size_t first = scene.points().size();
+  scene.add(b);
+  auto& pts = scene.points();
+  for (std::size_t i = first; i < pts.size(); ++i) {
+    const int level = 2 * ((pts[i].pixel.y / 2) % 2) + (pts[i].pixel.x / 2) % 2;  // 0..3
+    const float z = b.z + spread * (-1.0f + 2.0f * static_cast<float>(level) / 3.0f);
+    pts[i].p_cam *= z / pts[i].p_cam.z();
+  }
+}
+
+TEST(Obstacles, ABoxJustPastTheVolumesFarBoundIsNoObjectOneJustInsideIs) {
+  // The VOI ends 5 m ahead; the fused model's points reach a little past it. A box whose face
+  // stands at 5.05 m shows a quarter of its points inside (its depths spread over +-0.1 m): its
+  // surface is past the bound. One at 4.95 m is inside, though a quarter of its points lie past.
+  const SceneVolume voi;
+  ASSERT_FLOAT_EQ(static_cast<float>(voi.forward_m), 5.0f);
+  const auto found = [&](float z, const ObstacleConfig& config) {
+    SyntheticScene scene;
+    add_noisy_face(scene, {-0.4f, 0.4f, 0.0f, 1.0f, z}, 0.1f);
+    FrameContext ctx = scene.context(voi);
+    ObstacleSegmenter seg(config, voi);
+    IdAllocator ids;
+    return seg.process(ctx, ids).objects;
+  };
+  ObstacleConfig by_point;  // the VOI decided point by point: the fringe is an object
+  by_point.far_bound_max_share = 1.0f;
+  EXPECT_EQ(found(5.05f, by_point).size(), 1u);
+  EXPECT_TRUE(found(5.05f, ObstacleConfig{}).empty());
+  const auto inside = found(4.95f, ObstacleConfig{});
+  ASSERT_EQ(inside.size(), 1u);
+  EXPECT_NEAR(inside[0].center[0], 0.0, 0.05);
+  // A box wholly inside, 4.7 m ahead, before a wall past the bound: the wall's points in its
+  // image box are more than its own, but deeper than one object reaches.
+  SyntheticScene before_wall;
+  before_wall.add({-0.3f, 0.3f, 0.0f, 1.0f, 4.7f});
+  before_wall.add({-2.0f, 2.0f, 0.0f, 2.2f, 5.2f});
+  before_wall.occlude();
+  FrameContext ctx = before_wall.context(voi);
+  ObstacleSegmenter seg(ObstacleConfig{}, voi);
+  IdAllocator ids;
+  const auto objects = seg.process(ctx, ids).objects;
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].center[2], 4.7, 0.01);
+}
+
 TEST(Obstacles, IdsStayAcrossFramesThroughThePointsAndForPeopleThroughTheBoxes) {
   // The camera walks 0.1 m a frame towards a static box and a person walking right.
   ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});

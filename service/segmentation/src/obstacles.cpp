@@ -67,6 +67,51 @@ bool cut_by_image_side(const FrameContext& ctx, const scene::SceneObject& object
   return object.bbox[0] <= kBlockPx || object.bbox[2] >= ctx.geometry.size.width - kBlockPx;
 }
 
+std::vector<int> points_past_far_bound(const FrameContext& ctx, const ObstacleConfig& config,
+                                       const SceneVolume& voi) {
+  std::vector<int> out;
+  const std::size_t n = ctx.points != nullptr ? ctx.points->size() : 0;
+  if (!ctx.ground || ctx.height.size() != n) return out;
+  const Eigen::Vector3f forward = ctx.ground->forward.cast<float>(), right = ctx.ground->right.cast<float>();
+  const auto far = static_cast<float>(voi.forward_m);
+  const float reach = far + far_bound_gap_m(config, voi);
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i < ctx.is_ground.size() && ctx.is_ground[i] != 0) ||
+        !(ctx.height[i] > config.min_height_m && ctx.height[i] <= voi.up_m))
+      continue;
+    const Eigen::Vector3f& X = (*ctx.points)[i].p_cam;
+    const float f = forward.dot(X);
+    if (f > far && f <= reach && std::abs(right.dot(X)) <= voi.half_width_m)
+      out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+float far_bound_gap_m(const ObstacleConfig& config, const SceneVolume& voi) {
+  return config.merge_gap_m + config.merge_gap_per_m * static_cast<float>(voi.forward_m);
+}
+
+bool mostly_past_far_bound(const FrameContext& ctx, const std::vector<int>& members,
+                           const scene::SceneObject& object, const std::vector<int>& past,
+                           const ObstacleConfig& config, const SceneVolume& voi) {
+  if (past.empty() || members.empty() || !ctx.ground) return false;
+  const Eigen::Vector3f forward = ctx.ground->forward.cast<float>();
+  const auto& pts = *ctx.points;
+  float deepest = 0;
+  for (int i : members) deepest = std::max(deepest, forward.dot(pts[static_cast<std::size_t>(i)].p_cam));
+  const float gap = far_bound_gap_m(config, voi);
+  if (deepest < static_cast<float>(voi.forward_m) - gap) return false;
+  std::size_t beyond = 0;
+  for (int i : past) {
+    const fusion::SegmentationPoint& p = pts[static_cast<std::size_t>(i)];
+    if (p.pixel.x >= object.bbox[0] && p.pixel.x < object.bbox[2] && p.pixel.y >= object.bbox[1] &&
+        p.pixel.y < object.bbox[3] && forward.dot(p.p_cam) <= deepest + gap)
+      ++beyond;
+  }
+  return static_cast<double>(beyond) >
+         config.far_bound_max_share * static_cast<double>(beyond + members.size());
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -187,6 +232,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
   }
   std::vector<TrackCandidate> candidates;
   std::vector<std::size_t> kept;
+  const std::vector<int> past = points_past_far_bound(ctx, config_, voi_);
   for (std::size_t r = 0; r < members.size(); ++r) {
     // Merged hanging regions bring their halos along: the object is the rows they fill.
     if (regions.region_hanging[r] != 0) keep_dense_rows(ctx, members[r], config_, scratch_);
@@ -209,6 +255,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
          seen_height_m(ctx, o) < config_.head_height_min_height_m ||
          (seen_width_m(ctx, o) < config_.head_height_min_width_m && !cut_by_image_side(ctx, o))))
       continue;
+    if (mostly_past_far_bound(ctx, members[r], o, past, config_, voi_)) continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);

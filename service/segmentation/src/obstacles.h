@@ -55,6 +55,27 @@ double seen_width_m(const FrameContext& ctx, const scene::SceneObject& object);
 /// fused model)? Then the image cuts it, and it is seen narrower than it is.
 bool cut_by_image_side(const FrameContext& ctx, const scene::SceneObject& object);
 
+/// The points just past the VOI's far bound that would be obstacle points inside it: not ground,
+/// min_height_m < height <= voi.up_m, within voi.half_width_m sideways, and less than
+/// far_bound_gap_m past voi.forward_m (the fusion keeps its model a little deeper than the VOI).
+std::vector<int> points_past_far_bound(const FrameContext& ctx, const ObstacleConfig& config,
+                                       const SceneVolume& voi);
+
+/// The depth two surfaces may be apart at the VOI's far bound and be one object (region_merge.h's
+/// merge_gap_m + merge_gap_per_m * z there).
+float far_bound_gap_m(const ObstacleConfig& config, const SceneVolume& voi);
+
+/// Is the object of the points `members` (its image box as `object` has it) the near fringe of a
+/// surface past the VOI's far bound? When its deepest point is within far_bound_gap_m of the
+/// bound and more than far_bound_max_share of the points of its surface, its own and those of
+/// `past` (points_past_far_bound) in its image box less than far_bound_gap_m deeper than it, lie
+/// past the bound: then the surface stands beyond the VOI, and the depth noise of stereo (some
+/// centimetres at 5 m) put the fringe inside. The VOI's membership is the surface's, not each
+/// point's.
+bool mostly_past_far_bound(const FrameContext& ctx, const std::vector<int>& members,
+                           const scene::SceneObject& object, const std::vector<int>& past,
+                           const ObstacleConfig& config, const SceneVolume& voi);
+
 /// Trims each hanging region (before they merge) to the rows it fills (keep_dense_rows), then
 /// drops those that fill less than head_height_min_fill of their image box: the sparse halo of
 /// stereo fattening beside a trunk or a pole, hanging in the air, would otherwise join the branch

@@ -138,6 +138,12 @@ struct ObstacleConfig {
   bool superpixel_refine = true;
   /// An object needs this many points.
   int min_points = 40;
+  /// An object at the VOI's far bound is out of it when more than this share of its surface's
+  /// points lie past the bound (obstacles.h, mostly_past_far_bound): the points are selected one
+  /// by one, so the stereo depth noise of a surface just beyond 5 m leaves a fringe of it inside
+  /// (on the dev seeds 31-33, 61 of the 330 false obstacles: boxes and poles 5.0-5.3 m ahead seen
+  /// 4.9-5.0 m ahead). Half: the surface's median depth decides.
+  float far_bound_max_share = 0.5f;
   /// Centre and size from the points' extent between these percentiles (a stray point does not
   /// inflate the box); distance from the nearest points at this percentile.
   float extent_percentile = 0.01f;
