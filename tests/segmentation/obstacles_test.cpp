@@ -516,6 +516,28 @@ TEST(Obstacles, AnObjectMostlyDynamicIsDynamic) {
   EXPECT_FALSE(objects[1].dynamic);
 }
 
+TEST(Obstacles, SomethingHangingInTheAirThatMovesIsNoObjectAStandingPersonIs) {
+  // A patch of dynamic points at head height with nothing under it: no sign or branch moves.
+  SyntheticScene hanging;
+  hanging.add({-0.4f, 0.4f, 1.4f, 1.8f, 3.0f, true});
+  hanging.occlude();
+  EXPECT_TRUE(objects_of(hanging).empty());
+  // The same patch static is a head-height object; a person standing on the ground is an object.
+  SyntheticScene sign;
+  sign.add({-0.4f, 0.4f, 1.4f, 1.8f, 3.0f});
+  sign.occlude();
+  const auto signs = objects_of(sign);
+  ASSERT_EQ(signs.size(), 1u);
+  EXPECT_TRUE(signs[0].head_height);
+  SyntheticScene person;
+  person.add({-0.25f, 0.25f, 0.0f, 1.8f, 3.0f, true});
+  person.occlude();
+  const auto people = objects_of(person);
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_TRUE(people[0].dynamic);
+  EXPECT_FALSE(people[0].head_height);
+}
+
 /// Adds a box's front face at depth z whose points scatter evenly in depth over z +- spread (four
 /// levels over each 2x2 of blocks: the depth noise of stereo at that range).
 void add_noisy_face(SyntheticScene& scene, FrontBox b, float spread) {

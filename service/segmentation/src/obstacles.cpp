@@ -52,6 +52,15 @@ std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::
   return best;
 }
 
+/// The share of the points `members` that are dynamic.
+double dynamic_share_of(const FrameContext& ctx, const std::vector<int>& members) {
+  if (members.empty()) return 0.0;
+  const auto moving = std::count_if(members.begin(), members.end(), [&](int i) {
+    return (*ctx.points)[static_cast<std::size_t>(i)].dynamic;
+  });
+  return static_cast<double>(moving) / static_cast<double>(members.size());
+}
+
 }  // namespace
 
 double seen_height_m(const FrameContext& ctx, const scene::SceneObject& object) {
@@ -249,6 +258,8 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     // column than the cluster's typical column but solid: only a single region's box is trimmed.
     if (o.object_class == scene::ObjectClass::kObstacle && !o.head_height && regions.region_parts[r] == 1)
       trim_sparse_columns(ctx, members[r], config_, o);
+    // Nothing hangs in the air and moves (hanging_max_dynamic_share).
+    if (o.head_height && dynamic_share_of(ctx, members[r]) > config_.hanging_max_dynamic_share) continue;
     if (o.head_height &&
         (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) <
              config_.head_height_min_fill ||

@@ -215,6 +215,14 @@ struct ObstacleConfig {
   float wall_cut_apart_m = 0.5f;
   /// Dynamic when at least this share of the object's points are dynamic.
   float dynamic_share = 0.3f;
+  /// A head-height object with more than this share of dynamic points is none: nothing hangs in
+  /// the air and moves (what moves is people and what they carry, standing on the ground; a head
+  /// sits on its torso, region_merge.h). Such a region is the fusion's re-created points of
+  /// something else: a fragment of a person passing near the image's side, the noise of points
+  /// made anew each frame (on the dev seeds 31-33, 53 of 54 such head-height detections were
+  /// false). Not dynamic_share: a branch entering the view at the image's side is 30 % dynamic
+  /// for a few frames (points made anew there).
+  float hanging_max_dynamic_share = 0.5f;
   /// An object keeps the previous id most of its points had when at least this share of its
   /// points that were in the previous frame's label image had it (a person's points are mostly
   /// re-created every frame: they carry no label and do not count).
