@@ -116,7 +116,7 @@ struct Frame {
     disparity = cv::Mat::zeros(geometry.size, CV_32FC1);
     for (int v = 0; v < 720; ++v) {
       for (int u = 0; u < 1280; ++u) {
-        const bool box = u >= 500 && u < 700 && v >= 250 && v < 520;
+        const bool box = u >= 500 && u < 700 && v >= 250 && v < 640;  // standing on the ground
         // The ground's disparity with a ripple of +-0.4 px (some of it leaves the label band).
         const double ground = v > 370 ? (v + 0.5 - 360) / 1.6 * 0.15 + 0.4 * std::sin(0.05 * u + 0.3 * v) : 0;
         disparity.at<float>(v, u) = static_cast<float>(box ? fb / 4.0 : ground);
@@ -175,7 +175,7 @@ struct Frame {
     std::vector<scene::SceneObject> objects(1);
     objects[0].id = 3;
     objects[0].bbox[3] = 400;
-    extend_obstacle_feet(r.labels, disparity, objects);
+    extend_obstacle_feet(r.labels, disparity, geometry, ctx.ground, GroundConfig{}, objects);
     drop_loose_ground(r.labels, loose);
     r.foot = objects[0].bbox[3];
     return r;

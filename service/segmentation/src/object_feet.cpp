@@ -1,8 +1,10 @@
 #include "object_feet.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "parallel_chunks.h"
 #include "sov/scene/labels.h"
@@ -11,12 +13,46 @@ namespace sov::segmentation {
 namespace {
 
 constexpr int kMinColumnsPerStripe = 160;  // a stripe: at least this many columns (parallel_chunks.h)
+constexpr int kMaxFaceRows = 32;           // the most of GroundConfig::feet_face_rows a column keeps
+constexpr int kFaceSpan = 8;               // columns either side for the face's orientation
+
+/// What a column carries down the rows.
+struct Column {
+  enum Mode : std::uint8_t { kFree, kFace, kFoot } mode = kFree;
+  std::uint16_t id = 0;
+  int face_count = 0;  ///< disparities in `face` (a ring of the last ones)
+  std::array<float, kMaxFaceRows> face{};
+  float face_disp = 0;  ///< the face's disparity in kFoot
+  float contact_v = 0;  ///< ... and the row of its contact with the ground (pixel centre convention)
+  int start = 0, valid = 0, support = 0;
+};
+
+/// A foot found in a column: rows [v0, v1) of object `k`.
+struct Foot {
+  int u, v0, v1;
+  std::size_t k;
+};
+
+float median_of(const Column& c, int rows) {
+  std::array<float, kMaxFaceRows> values{};
+  const int n = std::min(c.face_count, rows);
+  for (int i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = c.face[static_cast<std::size_t>(i)];
+  auto mid = values.begin() + n / 2;
+  std::nth_element(values.begin(), mid, values.begin() + n);
+  if (n % 2 == 1) return *mid;
+  return (*mid + *std::max_element(values.begin(), mid)) / 2;  // an even count: the two middle ones
+}
 
 }  // namespace
 
-void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity, std::vector<scene::SceneObject>& objects,
-                          float tolerance_px) {
-  if (labels.empty() || disparity.size() != labels.size() || disparity.type() != CV_32FC1) return;
+void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
+                          const pipeline::RectifiedGeometry& geometry,
+                          const std::optional<GroundModel>& ground, const GroundConfig& config,
+                          std::vector<scene::SceneObject>& objects) {
+  if (labels.empty() || disparity.size() != labels.size() || disparity.type() != CV_32FC1 || !ground ||
+      !(geometry.f_px > 0) || !(geometry.baseline_m > 0) || !(ground->d > 0)) {
+    return;
+  }
   // Label -> index in objects for the standing obstacles, -1 for every other label.
   std::vector<std::int32_t> standing(65536, -1);
   bool any = false;
@@ -28,48 +64,127 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity, std::vector
     }
   }
   if (!any) return;
-  // Each column carries its own foot down the rows: stripes of columns run in parallel, each with
+  const int face_rows = std::clamp(config.feet_face_rows, 1, kMaxFaceRows);
+  // Where the face meets the ground in the column lies between two rows: the row of the point
+  // straight under the face's lowest labelled point, exact for a face across the line of sight
+  // (seen by a camera pitched down it recedes as it goes down, its disparity falling by about
+  // 0.01 px a row at 3 m), too high for the others (down a column the face comes nearer); and the
+  // row where the plane's disparity reaches the face's, exact for a face along the line of sight (a
+  // wall beside the path, whose disparity stays the same down a column), too low for the others.
+  // Which one: the face's disparity along the image row, d' (u - cx) / d, is 0 across the line of
+  // sight and 1 along it (d proportional to u - cx); the contact is interpolated by it.
+  const GroundModel& g = *ground;
+  const double fb = geometry.f_px * geometry.baseline_m, inv_f = 1.0 / geometry.f_px;
+  const int w = labels.cols, h = labels.rows;
+  struct Contact {
+    double height_m;  ///< of the face's lowest labelled point
+    float row;        ///< the row of its contact with the ground (pixel centre convention)
+  };
+  const auto contact_of = [&](int u, int v, float d, float along) {
+    const double z = fb / d, x_n = (u + 0.5 - geometry.cx) * inv_f;
+    const Eigen::Vector3d X(x_n * z, (v + 0.5 - geometry.cy) * inv_f * z, z);
+    const double height = g.height(X);
+    const Eigen::Vector3d foot = X - height * g.up;
+    double below = foot.z() > 1e-3 ? geometry.f_px * foot.y() / foot.z() + geometry.cy : 1e9;
+    // The plane's disparity along the column, -fb (up . r) / d, reaches d where up . r = -d g.d / fb.
+    double crossing = below;
+    if (std::abs(g.up.y()) > 1e-3)
+      crossing = geometry.f_px * (-d * g.d / fb - g.up.x() * x_n - g.up.z()) / g.up.y() + geometry.cy;
+    crossing = std::max(crossing, below);
+    return Contact{height, static_cast<float>(std::min(1e9, below + along * (crossing - below)))};
+  };
+
+  // Each column carries its state down the rows: stripes of columns run in parallel, each with
   // its own lowest row of every object, joined by the maximum.
-  const int w = labels.cols;
-  std::vector<std::uint16_t> carry_id(static_cast<std::size_t>(w), 0);
-  std::vector<float> carry_disp(static_cast<std::size_t>(w), 0.0f);
+  std::vector<Column> columns(static_cast<std::size_t>(w));
   const Chunks stripes(w, kMinColumnsPerStripe);
   std::vector<int> stripe_lowest(static_cast<std::size_t>(stripes.count) * objects.size(), -1);
   parallel_chunks(stripes, [&](int stripe, int u_begin, int u_end) {
     int* lowest = stripe_lowest.data() + static_cast<std::size_t>(stripe) * objects.size();
-    for (int v = 0; v < labels.rows; ++v) {
-      auto* lrow = labels.ptr<std::uint16_t>(v);
+    std::vector<Foot> feet;
+    const auto end_foot = [&](Column& c, int u, int v_end) {
+      if (c.valid > 0 && static_cast<float>(c.support) >= config.feet_min_share * static_cast<float>(c.valid))
+        feet.push_back({u, c.start, v_end, static_cast<std::size_t>(standing[c.id])});
+      c.mode = Column::kFree;
+    };
+    // How far the face at column u runs along the line of sight (0 across, 1 along; 0.5 unknown),
+    // from the faces of the same object kFaceSpan columns either side.
+    const auto along_share = [&](int u, const Column& c) {
+      float est[2] = {0, 0};
+      int at[2] = {u, u};
+      for (int side = 0; side < 2; ++side) {
+        const int n = side == 0 ? u - kFaceSpan : u + kFaceSpan;
+        if (n < u_begin || n >= u_end) continue;
+        const Column& o = columns[static_cast<std::size_t>(n)];
+        if (o.mode == Column::kFree || o.id != c.id || o.face_count < 3) continue;
+        est[side] = o.mode == Column::kFoot ? o.face_disp : median_of(o, face_rows);
+        at[side] = n;
+      }
+      if (at[0] == at[1]) return 0.5f;
+      if (at[0] == u) est[0] = c.face_disp;
+      if (at[1] == u) est[1] = c.face_disp;
+      const float slope = (est[1] - est[0]) / static_cast<float>(at[1] - at[0]);
+      return std::clamp(
+          slope * (static_cast<float>(u) + 0.5f - static_cast<float>(geometry.cx)) / c.face_disp, 0.0f, 1.0f);
+    };
+    for (int v = 0; v < h; ++v) {
+      const auto* lrow = labels.ptr<std::uint16_t>(v);
       const float* drow = disparity.ptr<float>(v);
-      // A stripe's row with no object's pixel and no foot carried into it changes nothing (most
+      // A stripe's row with no object's pixel and no column carrying a face changes nothing (most
       // rows of most stripes): one vectorised test skips it. (l + 1) >> 1 in 16 bits is 0 for
-      // kLabelNone and kLabelGround only. (Blocks of 32 columns instead cost more than they skip.)
+      // kLabelNone and kLabelGround only.
       std::uint16_t busy = 0;
       for (int u = u_begin; u < u_end; ++u) {
         busy |= static_cast<std::uint16_t>(
-            carry_id[static_cast<std::size_t>(u)] |
+            columns[static_cast<std::size_t>(u)].mode |
             static_cast<std::uint16_t>(static_cast<std::uint16_t>(lrow[u] + 1) >> 1));
       }
       if (busy == 0) continue;
       for (int u = u_begin; u < u_end; ++u) {
         const std::uint16_t l = lrow[u];
-        const auto cu = static_cast<std::size_t>(u);
+        Column& c = columns[static_cast<std::size_t>(u)];
+        const float d = drow[u];
         if (l != scene::kLabelNone && l != scene::kLabelGround) {
           if (standing[l] < 0) {
-            carry_id[cu] = 0;
-          } else if (drow[u] > 0) {
-            carry_id[cu] = l, carry_disp[cu] = drow[u];
+            c.mode = Column::kFree;  // a hanging object, a hole, or no object of this frame
+            continue;
           }
+          if (c.mode == Column::kFree || c.id != l) c.id = l, c.face_count = 0;
+          c.mode = Column::kFace;  // a gap in the face's labels that ends in it again is no foot
+          if (d > 0) c.face[static_cast<std::size_t>(c.face_count++ % face_rows)] = d;
           continue;
         }
-        if (carry_id[cu] == 0) continue;
-        if (l == scene::kLabelGround && drow[u] > 0 && std::abs(drow[u] - carry_disp[cu]) <= tolerance_px) {
-          lrow[u] = carry_id[cu];
-          const auto k = static_cast<std::size_t>(standing[carry_id[cu]]);
-          lowest[k] = std::max(lowest[k], v);
-        } else {
-          carry_id[cu] = 0;
+        if (c.mode == Column::kFree) continue;
+        if (c.mode == Column::kFace) {
+          // The first row under the face's labels: its disparity, and how high it is there.
+          c.mode = Column::kFree;
+          if (c.face_count < 3) continue;
+          c.face_disp = median_of(c, face_rows);
+          const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, c));
+          if (contact.height_m > config.feet_max_height_m) continue;
+          c.mode = Column::kFoot, c.start = v, c.valid = c.support = 0, c.contact_v = contact.row;
+        }
+        if (static_cast<float>(v) + 0.5f >= c.contact_v) {
+          end_foot(c, u, v);  // the face meets the ground here
+          continue;
+        }
+        if (d > 0) {
+          ++c.valid;
+          if (std::abs(d - c.face_disp) <= config.feet_tolerance_px) ++c.support;
         }
       }
+    }
+    for (int u = u_begin; u < u_end; ++u) {
+      Column& c = columns[static_cast<std::size_t>(u)];
+      if (c.mode == Column::kFoot) end_foot(c, u, h);  // the image's bottom cuts the foot
+    }
+    for (const Foot& f : feet) {
+      const auto id = static_cast<std::uint16_t>(objects[f.k].id);
+      for (int v = f.v0; v < f.v1; ++v) {
+        auto& l = labels.at<std::uint16_t>(v, f.u);
+        if (l == scene::kLabelGround || l == scene::kLabelNone) l = id;
+      }
+      lowest[f.k] = std::max(lowest[f.k], f.v1 - 1);
     }
   });
   std::vector<int> lowest(objects.size(), -1);

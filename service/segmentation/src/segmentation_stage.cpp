@@ -177,7 +177,7 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     }
   }
   out.objects = std::move(obs.objects);
-  extend_obstacle_feet(out.labels, disp.disparity, out.objects);
+  extend_obstacle_feet(out.labels, disp.disparity, geo, ctx.ground, m.config.ground, out.objects);
   drop_loose_ground(out.labels, loose_ground);  // after the feet: they walk over the loose ground
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();

@@ -30,6 +30,20 @@ struct GroundConfig {
   /// over 5-30 cm above it.
   float label_above_m = 0.03f, label_above_px = 1.0f;
   float label_below_m = 0.08f, label_below_px = 1.3f;
+  /// The feet of standing obstacles (object_feet.h): below a column's lowest obstacle pixel the
+  /// vertical face goes on down at its disparity (the median of its last feet_face_rows) to its
+  /// contact with the plane. Those pixels are the object's when the face at its lowest pixel is at
+  /// most feet_max_height_m above the plane (its points start 0.15 m up,
+  /// ObstacleConfig::min_height_m; the fused model's 2x2 blocks and a stereo dip at a wall's foot
+  /// leave it up to 0.24 m on the dev seeds) and at least feet_min_share of them with a disparity
+  /// are within feet_tolerance_px of the face's (the disparity's noise, about a pixel: a foot
+  /// walk that stopped at 0.4 px left 0.25-0.47 M pixels of the dev runs' feet ground). The
+  /// ground seen under an object that does not reach the ground has the plane's disparity, more
+  /// than a pixel under the face's but in the last rows above the contact.
+  int feet_face_rows = 8;
+  float feet_max_height_m = 0.30f;
+  float feet_tolerance_px = 1.0f;
+  float feet_min_share = 0.5f;
   /// A superpixel is a lower surface, no ground, when at least lower_surface_share of its points
   /// (the fused model's) lie more than lower_surface_m below the plane (their median does): a
   /// kerb's road 12-16 cm down, the floor of a shallow pothole. Their pixels are within the label
