@@ -16,12 +16,11 @@ constexpr int kMinColumnsPerStripe = 160;  // a stripe: at least this many colum
 constexpr int kMaxFaceRows = 32;           // the most of GroundConfig::feet_face_rows a column keeps
 constexpr int kFaceSpan = 8;               // columns either side for the face's orientation
 
-/// What a column carries down the rows.
+/// What a column carries down the rows (small: it is read at every pixel of a busy row).
+/// Its mode is apart, in an array of its own: the busy-row test reads every column's.
+enum Mode : std::uint16_t { kFree = 0, kFace = 1, kFoot = 2 };
 struct Column {
-  enum Mode : std::uint8_t { kFree, kFace, kFoot } mode = kFree;
   std::uint16_t id = 0;
-  int face_count = 0;  ///< disparities in `face` (a ring of the last ones)
-  std::array<float, kMaxFaceRows> face{};
   float face_disp = 0;  ///< the face's disparity in kFoot
   float contact_v = 0;  ///< ... and the row of its contact with the ground (pixel centre convention)
   int start = 0, valid = 0, support = 0;
@@ -33,10 +32,17 @@ struct Foot {
   std::size_t k;
 };
 
-float median_of(const Column& c, int rows) {
+/// The median of the disparities of the last `rows` pixels labelled `id` (with a disparity) in
+/// column u at and above row v, looking at most kMaxFaceRows * 2 rows up; 0 with fewer than 3.
+float face_disparity(const cv::Mat& labels, const cv::Mat& disparity, int u, int v, std::uint16_t id,
+                     int rows) {
   std::array<float, kMaxFaceRows> values{};
-  const int n = std::min(c.face_count, rows);
-  for (int i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = c.face[static_cast<std::size_t>(i)];
+  int n = 0;
+  for (int r = v; r >= 0 && r > v - 2 * kMaxFaceRows && n < rows; --r) {
+    const float d = disparity.at<float>(r, u);
+    if (labels.at<std::uint16_t>(r, u) == id && d > 0) values[static_cast<std::size_t>(n++)] = d;
+  }
+  if (n < 3) return 0;
   auto mid = values.begin() + n / 2;
   std::nth_element(values.begin(), mid, values.begin() + n);
   if (n % 2 == 1) return *mid;
@@ -94,31 +100,36 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
     return Contact{height, static_cast<float>(std::min(1e9, below + along * (crossing - below)))};
   };
 
+  // up . r of pixel (u, v): a column's term plus a row's.
+  std::vector<float> up_col(static_cast<std::size_t>(w));
+  for (int u = 0; u < w; ++u)
+    up_col[static_cast<std::size_t>(u)] =
+        static_cast<float>(g.up.x() * (u + 0.5 - geometry.cx) * inv_f + g.up.z());
+
   // Each column carries its state down the rows: stripes of columns run in parallel, each with
   // its own lowest row of every object, joined by the maximum.
   std::vector<Column> columns(static_cast<std::size_t>(w));
+  std::vector<std::uint16_t> modes(static_cast<std::size_t>(w), kFree);
   const Chunks stripes(w, kMinColumnsPerStripe);
   std::vector<int> stripe_lowest(static_cast<std::size_t>(stripes.count) * objects.size(), -1);
   parallel_chunks(stripes, [&](int stripe, int u_begin, int u_end) {
     int* lowest = stripe_lowest.data() + static_cast<std::size_t>(stripe) * objects.size();
     std::vector<Foot> feet;
-    const auto end_foot = [&](Column& c, int u, int v_end) {
+    const auto end_foot = [&](const Column& c, int u, int v_end) {
       if (c.valid > 0 && static_cast<float>(c.support) >= config.feet_min_share * static_cast<float>(c.valid))
         feet.push_back({u, c.start, v_end, static_cast<std::size_t>(standing[c.id])});
-      c.mode = Column::kFree;
+      modes[static_cast<std::size_t>(u)] = kFree;
     };
     // How far the face at column u runs along the line of sight (0 across, 1 along; 0.5 unknown),
     // from the faces of the same object kFaceSpan columns either side.
-    const auto along_share = [&](int u, const Column& c) {
+    const auto along_share = [&](int u, int v, const Column& c) {
       float est[2] = {0, 0};
       int at[2] = {u, u};
       for (int side = 0; side < 2; ++side) {
         const int n = side == 0 ? u - kFaceSpan : u + kFaceSpan;
-        if (n < u_begin || n >= u_end) continue;
-        const Column& o = columns[static_cast<std::size_t>(n)];
-        if (o.mode == Column::kFree || o.id != c.id || o.face_count < 3) continue;
-        est[side] = o.mode == Column::kFoot ? o.face_disp : median_of(o, face_rows);
-        at[side] = n;
+        if (n < u_begin || n >= u_end) continue;  // (the labels of other stripes change meanwhile)
+        const float d = face_disparity(labels, disparity, n, v, c.id, face_rows);
+        if (d > 0) est[side] = d, at[side] = n;
       }
       if (at[0] == at[1]) return 0.5f;
       if (at[0] == u) est[0] = c.face_disp;
@@ -130,39 +141,56 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
     for (int v = 0; v < h; ++v) {
       const auto* lrow = labels.ptr<std::uint16_t>(v);
       const float* drow = disparity.ptr<float>(v);
+      const float* prev_drow = disparity.ptr<float>(std::max(0, v - 1));
+      const float prev_up_row =
+          static_cast<float>(g.up.y() * (std::max(0, v - 1) + 0.5 - geometry.cy) * inv_f);
+      const std::uint16_t* next1 = v + 1 < h ? labels.ptr<std::uint16_t>(v + 1) : nullptr;
+      const std::uint16_t* next2 = v + 2 < h ? labels.ptr<std::uint16_t>(v + 2) : nullptr;
       // A stripe's row with no object's pixel and no column carrying a face changes nothing (most
       // rows of most stripes): one vectorised test skips it. (l + 1) >> 1 in 16 bits is 0 for
       // kLabelNone and kLabelGround only.
       std::uint16_t busy = 0;
       for (int u = u_begin; u < u_end; ++u) {
         busy |= static_cast<std::uint16_t>(
-            columns[static_cast<std::size_t>(u)].mode |
+            modes[static_cast<std::size_t>(u)] |
             static_cast<std::uint16_t>(static_cast<std::uint16_t>(lrow[u] + 1) >> 1));
       }
       if (busy == 0) continue;
       for (int u = u_begin; u < u_end; ++u) {
         const std::uint16_t l = lrow[u];
+        std::uint16_t& mode = modes[static_cast<std::size_t>(u)];
+        const bool object = l != scene::kLabelNone && l != scene::kLabelGround;
+        if (!object && mode == kFree) continue;
         Column& c = columns[static_cast<std::size_t>(u)];
-        const float d = drow[u];
-        if (l != scene::kLabelNone && l != scene::kLabelGround) {
+        if (object) {
           if (standing[l] < 0) {
-            c.mode = Column::kFree;  // a hanging object, a hole, or no object of this frame
-            continue;
+            mode = kFree;  // a hanging object, a hole, or no object of this frame
+          } else {
+            c.id = l, mode = kFace;  // a gap in the face's labels that ends in it again is no foot
           }
-          if (c.mode == Column::kFree || c.id != l) c.id = l, c.face_count = 0;
-          c.mode = Column::kFace;  // a gap in the face's labels that ends in it again is no foot
-          if (d > 0) c.face[static_cast<std::size_t>(c.face_count++ % face_rows)] = d;
           continue;
         }
-        if (c.mode == Column::kFree) continue;
-        if (c.mode == Column::kFace) {
-          // The first row under the face's labels: its disparity, and how high it is there.
-          c.mode = Column::kFree;
-          if (c.face_count < 3) continue;
-          c.face_disp = median_of(c, face_rows);
-          const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, c));
+        const float d = drow[u];
+        if (mode == kFace) {
+          // A gap of a row or two in the face's labels (a 2x2 block the fused model lacks) is none
+          // of its foot: the face goes on under it.
+          if ((next1 != nullptr && next1[u] == c.id) || (next2 != nullptr && next2[u] == c.id)) continue;
+          // The first row under the face's labels: its disparity, and how high it is there. (A
+          // look at the last labelled pixel's own height first: most gaps in a face's labels are
+          // high above the ground, and the face's median costs a walk up the column.)
+          mode = kFree;
+          const float d_last = prev_drow[u];
+          if (d_last > 0 &&
+              (up_col[static_cast<std::size_t>(u)] + prev_up_row) * static_cast<float>(fb) / d_last +
+                      static_cast<float>(g.d) >
+                  2 * config.feet_max_height_m) {
+            continue;
+          }
+          c.face_disp = face_disparity(labels, disparity, u, v - 1, c.id, face_rows);
+          if (!(c.face_disp > 0)) continue;
+          const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, v - 1, c));
           if (contact.height_m > config.feet_max_height_m) continue;
-          c.mode = Column::kFoot, c.start = v, c.valid = c.support = 0, c.contact_v = contact.row;
+          mode = kFoot, c.start = v, c.valid = c.support = 0, c.contact_v = contact.row;
         }
         if (static_cast<float>(v) + 0.5f >= c.contact_v) {
           end_foot(c, u, v);  // the face meets the ground here
@@ -176,7 +204,7 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
     }
     for (int u = u_begin; u < u_end; ++u) {
       Column& c = columns[static_cast<std::size_t>(u)];
-      if (c.mode == Column::kFoot) end_foot(c, u, h);  // the image's bottom cuts the foot
+      if (modes[static_cast<std::size_t>(u)] == kFoot) end_foot(c, u, h);  // the image's bottom cuts the foot
     }
     for (const Foot& f : feet) {
       const auto id = static_cast<std::uint16_t>(objects[f.k].id);
