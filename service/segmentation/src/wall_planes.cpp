@@ -194,6 +194,12 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       refit(sample, tol, line);
       lines.emplace_back(count_inliers(sample, tol, line), line);
     }
+    // The previous frame's walls, moved into this frame, are checked first, whatever their support
+    // beside the random lines: a wall does not vanish between two frames, while the faces of the
+    // boxes before it may outnumber its points in the sample (street, dev seed 31: the wall beside
+    // the path was not among the best supported lines in 4 frames and went into a cluster with
+    // the box and the sign before it).
+    const std::size_t random_lines = lines.size();
     for (const WallEnds& e : prior) {
       const float al = right.dot(e.first), af = forward.dot(e.first);
       const float dl = right.dot(e.second) - al, df = forward.dot(e.second) - af, len = std::hypot(dl, df);
@@ -206,16 +212,23 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     // The best supported distinct lines in turn: the first that is a wall (the plane of a sign or
     // of a box's face may have more points than a dark wall; refitted, many candidates settle on
     // it: one check for all of them).
-    std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    const auto by_support = [](const auto& a, const auto& b) { return a.first > b.first; };
+    const auto prior_begin = lines.begin() + static_cast<std::ptrdiff_t>(random_lines);
+    std::sort(lines.begin(), prior_begin, by_support);
+    std::sort(prior_begin, lines.end(), by_support);
+    std::rotate(lines.begin(), prior_begin, lines.end());
+    const std::size_t prior_lines = lines.size() - random_lines;
     std::optional<WallLine> found;
     checked.clear();
-    for (std::size_t k = 0; k < lines.size() && checked.size() < kCheckedLines && !found; ++k) {
+    std::size_t checked_random = 0;
+    for (std::size_t k = 0; k < lines.size() && checked_random < kCheckedLines && !found; ++k) {
       WallLine line = lines[k].second;
       const bool duplicate = std::any_of(checked.begin(), checked.end(), [&](const WallLine& o) {
         return std::abs(o.nl * line.nl + o.nf * line.nf) > kSameLineCos && std::abs(o.c - line.c) < tol;
       });
       if (duplicate) continue;
       checked.push_back(line);
+      checked_random += k >= prior_lines ? 1 : 0;
       bool by_cut = false;
       if (!wall_extent(sample, tol, config, line, along, heights, sides, by_cut)) continue;
       // A cut wall along one found (the near strip of the same wall its line missed, a depth smear
