@@ -31,11 +31,82 @@ float quantile(std::vector<float>& v, float q) {
   return v[k];
 }
 
+/// Does the vertical surface of the points `members` along the horizontal direction `along`
+/// (through `mean`) go on out of view? Its points in 0.2 m slices along it (as wall_planes.h): a run
+/// of adjacent slices at least wall_cut_min_height_m tall covers wall_cut_min_width_m, and an end
+/// of that run, its slices solid (wall_cut_min_slice_share), reaches the edge of what is seen: within
+/// wall_cut_side_px of the image's left or right side at its end nearer the camera (the wall beside the path
+/// goes on towards the wearer), or, at either end, within wall_view_margin_m of the VOI's side or far end
+/// (`voi`: the wall beside the path seen past the people or boxes before it, in the VOI only where the
+/// heading brings it within the VOI's half width).
+bool cut_by_view(const FrameContext& ctx, const std::vector<int>& members, const Eigen::Vector3f& along,
+                 const ObstacleConfig& config, const SceneVolume* voi) {
+  constexpr float kSliceM = 0.2f;
+  constexpr int kMaxSlices = 64;
+  const auto& pts = *ctx.points;
+  if (!ctx.ground || ctx.height.size() != pts.size() || members.size() < 2) return false;
+  float t_min = std::numeric_limits<float>::max(), t_max = std::numeric_limits<float>::lowest();
+  for (int i : members) {
+    const float t = along.dot(pts[static_cast<std::size_t>(i)].p_cam);
+    t_min = std::min(t_min, t), t_max = std::max(t_max, t);
+  }
+  const int slices = std::min(kMaxSlices, static_cast<int>((t_max - t_min) / kSliceM) + 1);
+  struct Slice {
+    int n = 0;
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    bool at_side = false;
+    float range = 0, lateral = 0, ahead = 0;  ///< sums: distance from the camera, |lateral|, forward
+  };
+  std::vector<Slice> s(static_cast<std::size_t>(slices));
+  const Eigen::Vector3f right = ctx.ground->right.cast<float>(), forward = ctx.ground->forward.cast<float>();
+  const int width_px = ctx.geometry.size.width, side_px = config.wall_cut_side_px;
+  const float margin = config.wall_view_margin_m;
+  for (int i : members) {
+    const fusion::SegmentationPoint& p = pts[static_cast<std::size_t>(i)];
+    const int b = std::min(slices - 1, static_cast<int>((along.dot(p.p_cam) - t_min) / kSliceM));
+    Slice& x = s[static_cast<std::size_t>(b)];
+    const float h = ctx.height[static_cast<std::size_t>(i)];
+    ++x.n, x.lo = std::min(x.lo, h), x.hi = std::max(x.hi, h), x.range += p.p_cam.norm();
+    x.at_side = x.at_side || (width_px > 0 && (p.pixel.x < side_px || p.pixel.x >= width_px - side_px));
+    x.lateral += std::abs(right.dot(p.p_cam)), x.ahead += forward.dot(p.p_cam);
+  }
+  // A slice at the VOI's side or far end: its points' mean position within the margin of it.
+  const auto at_voi = [&](const Slice& x) {
+    const auto n = static_cast<float>(x.n);
+    return voi != nullptr && (x.lateral / n >= static_cast<float>(voi->half_width_m) - margin ||
+                              x.ahead / n >= static_cast<float>(voi->forward_m) - margin);
+  };
+  // A tall slice is solid: at least wall_cut_min_slice_share of the points of the fullest tall
+  // slice (the halo of stereo fattening beside a trunk, at its depth, is tall but sparse).
+  const auto is_tall = [&](const Slice& x) {
+    return x.n >= 2 && x.hi - x.lo >= config.wall_cut_min_height_m;
+  };
+  int fullest = 0;
+  for (const Slice& x : s) fullest = is_tall(x) ? std::max(fullest, x.n) : fullest;
+  const float min_n = config.wall_cut_min_slice_share * static_cast<float>(fullest);
+  int first = -1;
+  for (int b = 0; b <= slices; ++b) {
+    const bool tall = b < slices && is_tall(s[static_cast<std::size_t>(b)]) &&
+                      static_cast<float>(s[static_cast<std::size_t>(b)].n) >= min_n;
+    if (tall && first < 0) first = b;
+    if (tall || first < 0) continue;
+    const int last = b - 1;
+    if (static_cast<float>(last - first + 1) * kSliceM >= config.wall_cut_min_width_m) {
+      const Slice &a = s[static_cast<std::size_t>(first)], &z = s[static_cast<std::size_t>(last)];
+      const Slice& nearer = a.range / static_cast<float>(a.n) <= z.range / static_cast<float>(z.n) ? a : z;
+      if (nearer.at_side || at_voi(a) || at_voi(z)) return true;
+    }
+    first = -1;
+  }
+  return false;
+}
+
 /// Wall: the best-fit plane of the points within wall_max_tilt_deg of vertical (its normal
-/// horizontal), the points' extent along it at least wall_min_width_m horizontally and
-/// wall_min_height_m vertically, their RMS distance to it at most wall_max_thickness_m.
+/// horizontal), their RMS distance to it at most wall_max_thickness_m, and their extent along it
+/// at least wall_min_width_m horizontally and wall_min_height_m vertically, or, narrower, a
+/// static surface cut by the edge of the view (cut_by_view).
 bool is_wall(const FrameContext& ctx, const std::vector<int>& members, const ObstacleConfig& config,
-             std::vector<float>& scratch) {
+             std::vector<float>& scratch, const SceneVolume* voi, bool dynamic) {
   const auto& pts = *ctx.points;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : members) mean += pts[static_cast<std::size_t>(i)].p_cam.cast<double>();
@@ -56,7 +127,6 @@ bool is_wall(const FrameContext& ctx, const std::vector<int>& members, const Obs
   scratch.clear();
   for (int i : members) scratch.push_back(along.dot(pts[static_cast<std::size_t>(i)].p_cam));
   const auto [w0, w1] = quantile_range(scratch, config.extent_percentile);
-  if (w1 - w0 < config.wall_min_width_m) return false;
   // Seen across the line of sight over wall_min_view_width_m (wall_planes.h): not the depth smear
   // of a pole along its viewing ray.
   const Eigen::Vector3d along_d = along.cast<double>();
@@ -65,6 +135,9 @@ bool is_wall(const FrameContext& ctx, const std::vector<int>& members, const Obs
                         end1 = mid + static_cast<double>(w1) * along_d;
   const double across = end0.cross(end1).norm() / std::max(1e-3, 0.5 * (end0.norm() + end1.norm()));
   if (across < config.wall_min_view_width_m) return false;
+  // A moving surface is no wall to follow (people crossing side by side, a person and the halo of
+  // stereo fattening beside them).
+  if (w1 - w0 < config.wall_min_width_m) return !dynamic && cut_by_view(ctx, members, along, config, voi);
   scratch.clear();
   for (int i : members) scratch.push_back(upf.dot(pts[static_cast<std::size_t>(i)].p_cam));
   const auto [h0, h1] = quantile_range(scratch, config.extent_percentile);
@@ -185,7 +258,8 @@ double fill_of_box(const std::array<double, 4>& bbox, std::size_t points) {
 }
 
 scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
-                                      const ObstacleConfig& config, std::vector<float>& scratch) {
+                                      const ObstacleConfig& config, std::vector<float>& scratch,
+                                      const SceneVolume* voi) {
   scene::SceneObject o;
   if (members.empty()) return o;
   const auto& pts = *ctx.points;
@@ -212,8 +286,8 @@ scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector
     for (int i : sampled) scratch.push_back(ctx.height[static_cast<std::size_t>(i)]);
     o.head_height = quantile(scratch, config.extent_percentile) >= config.head_height_lower_m;
   }
-  o.object_class =
-      is_wall(ctx, sampled, config, scratch) ? scene::ObjectClass::kWall : scene::ObjectClass::kObstacle;
+  o.object_class = is_wall(ctx, sampled, config, scratch, voi, o.dynamic) ? scene::ObjectClass::kWall
+                                                                          : scene::ObjectClass::kObstacle;
   return o;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A scene object from its points: image box, camera-frame box (robust percentiles), distance,
-// azimuth, and the classes wall (a near-vertical plane, wide, tall and flat), head height (the
+// azimuth, and the classes wall (a near-vertical plane, wide, tall and flat, or narrower where the
+// image's side or the VOI's boundary cuts it), head height (the
 // lower edge above head_height_lower_m) and dynamic.
 
 #include <array>
@@ -16,8 +17,11 @@
 namespace sov::segmentation {
 
 /// The object of the points `members` (indices into ctx.points), id 0. `scratch` is reused.
+/// `voi`: the volume the points were selected in (a wall it cuts is a wall though narrow; none:
+/// only the image's sides cut).
 scene::SceneObject object_from_points(const FrameContext& ctx, const std::vector<int>& members,
-                                      const ObstacleConfig& config, std::vector<float>& scratch);
+                                      const ObstacleConfig& config, std::vector<float>& scratch,
+                                      const SceneVolume* voi = nullptr);
 
 /// The share of the robust image box of the points `members` that their blocks (the fused
 /// model's 2x2 block each) cover: a surface seen whole fills its box, a sparse halo does not.

@@ -191,7 +191,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     // Merged hanging regions bring their halos along: the object is the rows they fill.
     if (regions.region_hanging[r] != 0) keep_dense_rows(ctx, members[r], config_, scratch_);
     if (static_cast<int>(members[r].size()) < config_.min_points) continue;
-    scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_);
+    scene::SceneObject o = object_from_points(ctx, members[r], config_, scratch_, &voi_);
     // Mostly a wall plane's points: a wall, though what joined it (the strip of a bin before it,
     // a superpixel's points) makes the points' best-fit plane too thick for object_from_points.
     const auto on_plane = std::count_if(members[r].begin(), members[r].end(), [&](int i) {

@@ -202,6 +202,17 @@ struct ObstacleConfig {
   int wall_cut_side_px = 16;
   float wall_cut_min_width_m = 0.8f;
   float wall_cut_min_height_m = 1.5f;
+  /// An object (object_properties.h) is such a cut wall also where an end of its run of tall
+  /// slices lies within this of the VOI's side or far end: the wall beside the path 2.6-3.0 m to
+  /// the side (people_crossing, wall_shoreline) is in the VOI only where the heading brings it
+  /// within its 2.5 m half width, a strip 0.8-1.0 m long 4-5 m ahead (9 of the 38 GT walls not
+  /// classed wall on the dev seeds 31-33 of main, all detected one-to-one as obstacles).
+  float wall_view_margin_m = 0.2f;
+  /// ... its tall slices each holding at least this share of the points of its fullest one: a
+  /// wall's strip 4-5 m ahead is about evenly dense along it, the stereo halo at a trunk's depth
+  /// beside it is tall but sparse (trees 3.5-3.7 m ahead on dev seed 32 of head_height were
+  /// "walls" with their halo counted).
+  float wall_cut_min_slice_share = 0.3f;
   /// A cut wall within wall_cut_apart_deg of the direction of a wall found before it and its
   /// middle within wall_cut_apart_m of that wall's line is that wall (the near strip its line
   /// missed, stereo's depth smear behind it: stairs_down seed 31 had two such false walls).
