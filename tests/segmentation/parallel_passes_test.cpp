@@ -68,6 +68,49 @@ TEST(ParallelChunks, EveryIndexIsVisitedOnceByItsChunkOnOneThreadAndOnSeveral) {
   }
 }
 
+TEST(SideBySide, RunsBothOnceInOrderOnOneThreadAndBothOnSeveral) {
+  {
+    const Threads scope(1);
+    std::vector<int> order;
+    side_by_side([&] { order.push_back(1); }, [&] { order.push_back(2); });
+    EXPECT_EQ(order, (std::vector<int>{1, 2}));
+  }
+  {
+    const Threads scope(4);
+    int first = 0, second = 0;
+    side_by_side([&] { ++first; }, [&] { ++second; });
+    EXPECT_EQ(first, 1);
+    EXPECT_EQ(second, 1);
+  }
+}
+
+TEST(SideBySide, TheChunkedPassesInsideEachVisitEveryIndexOnceByItsChunk) {
+  // Each side runs a chunked pass of its own (nested in the pair's parallel loop): every index of
+  // both is visited once, by its chunk, on one thread and on several.
+  const Chunks a(50000, 1000), b(30000, 1000);
+  for (int threads : {1, 4}) {
+    const Threads scope(threads);
+    std::vector<int> owner_a(50000, -1), visits_a(50000, 0), owner_b(30000, -1), visits_b(30000, 0);
+    auto pass = [](const Chunks& c, std::vector<int>& owner, std::vector<int>& visits) {
+      parallel_chunks(c, [&](int chunk, int begin, int end) {
+        for (int i = begin; i < end; ++i)
+          owner[static_cast<std::size_t>(i)] = chunk, ++visits[static_cast<std::size_t>(i)];
+      });
+    };
+    side_by_side([&] { pass(a, owner_a, visits_a); }, [&] { pass(b, owner_b, visits_b); });
+    auto check = [&](const Chunks& c, const std::vector<int>& owner, const std::vector<int>& visits) {
+      for (int k = 0; k < c.count; ++k) {
+        for (int i = c.begin(k); i < c.end(k); ++i) {
+          ASSERT_EQ(owner[static_cast<std::size_t>(i)], k) << threads << " threads, index " << i;
+          ASSERT_EQ(visits[static_cast<std::size_t>(i)], 1) << threads << " threads, index " << i;
+        }
+      }
+    };
+    check(a, owner_a, visits_a);
+    check(b, owner_b, visits_b);
+  }
+}
+
 TEST(SuperpixelLookup, GivesSuperpixelOfForEveryPixelAndOutside) {
   // 1283 x 721 at scale 8 over a 90 x 160 grid: the last row and columns clamp to the grid's edge.
   FrameContext ctx;

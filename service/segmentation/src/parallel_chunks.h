@@ -1,7 +1,8 @@
 #pragma once
 // How the segmentation's per-pixel and per-point passes use the cores: contiguous chunks of an
 // index range on OpenCV's workers (cv::parallel_for_, as the disparity stage's row loops do; with
-// cv::setNumThreads(1) every chunk runs on the calling thread, in order). Internal to the component.
+// cv::setNumThreads(1) every chunk runs on the calling thread, in order), and two independent
+// passes side by side (side_by_side). Internal to the component.
 
 #include <algorithm>
 #include <cstdint>
@@ -37,6 +38,28 @@ void parallel_chunks(const Chunks& chunks, Body&& body) {
   cv::parallel_for_(cv::Range(0, chunks.count), [&](const cv::Range& r) {
     for (int c = r.start; c < r.end; ++c) body(c, chunks.begin(c), chunks.end(c));
   });
+}
+
+/// Runs first() and second() side by side on OpenCV's workers, and returns when both are done;
+/// with cv::setNumThreads(1) (or called inside a parallel loop already) first(), then second(), on
+/// the calling thread. For passes that are serial, or only partly parallel: OpenCV runs a
+/// parallel_for_ nested in another one on its calling thread, so the passes' own parallel_chunks
+/// run serially, each pass on its core. The two must read only what neither writes and write
+/// disjoint outputs: the result is that of first(); second();.
+template <typename First, typename Second>
+void side_by_side(First&& first, Second&& second) {
+  cv::parallel_for_(
+      cv::Range(0, 2),
+      [&](const cv::Range& r) {
+        for (int k = r.start; k < r.end; ++k) {
+          if (k == 0) {
+            first();
+          } else {
+            second();
+          }
+        }
+      },
+      2);
 }
 
 }  // namespace sov::segmentation

@@ -127,12 +127,6 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.T_curr_prev = in.motion->T_curr_prev;
     ctx.motion_confidence = in.motion->confidence;
   }
-  const GroundEstimate ge =
-      m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
-  ctx.ground = ge.plane;
-  out.ground_measured = ge.source == GroundSource::kMeasured;
-  if (ge.plane) out.ground = ge.plane->plane();
-
   if (in.fused == nullptr || in.fused->model_reset) {
     m.frames_since_model_start = 0;
   } else {
@@ -140,14 +134,25 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   }
   const bool fused_has_points = in.fused != nullptr && !in.fused->points.empty();
   const bool warm = fused_has_points && m.frames_since_model_start >= m.config.cold_start_frames;
-  if (warm || !m.config.cold_start_from_disparity) {
-    static const std::vector<fusion::SegmentationPoint> kNone;
-    ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
-  } else {
-    points_from_disparity(disp.disparity, geo, m.cold_points);
+  const bool cold = !warm && m.config.cold_start_from_disparity;
+  // The ground fit (serial) and the cold start's points read the disparity only: side by side.
+  GroundEstimate ge;
+  const auto fit_ground = [&] {
+    ge = m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
+  };
+  if (cold) {
+    side_by_side(fit_ground, [&] { points_from_disparity(disp.disparity, geo, m.cold_points); });
     ctx.points = &m.cold_points;
     out.used_cold_start = true;
+  } else {
+    fit_ground();
+    static const std::vector<fusion::SegmentationPoint> kNone;
+    ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
   }
+  ctx.ground = ge.plane;
+  out.ground_measured = ge.source == GroundSource::kMeasured;
+  if (ge.plane) out.ground = ge.plane->plane();
+
   if (in.dynamics != nullptr && !in.dynamics->superpixel_labels.empty()) {
     ctx.superpixels = in.dynamics->superpixel_labels;
     ctx.superpixel_scale = std::max(1, in.dynamics->superpixel_scale);
@@ -158,13 +163,19 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
 
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
   NegativeResult neg = m.negatives.process(ctx, m.ids);
-  ObstacleResult obs = m.obstacles.process(ctx, m.ids);
-  out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
 
+  // The obstacles (serial) beside the free space and the ground's painting: both read the context
+  // and the negatives' result only, and write their own outputs; the obstacles alone draw ids.
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
+  ObstacleResult obs;
   out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
   cv::Mat loose_ground;
-  paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+  side_by_side([&] { obs = m.obstacles.process(ctx, m.ids); },
+               [&] {
+                 out.free_space =
+                     find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
+                 paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+               });
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
       out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
