@@ -2,6 +2,7 @@
 // the gravity filter, and the ground labels grown over superpixels.
 
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -105,6 +106,40 @@ TEST(GroundPlane, NoGroundInAnEmptyOrWallOnlyMap) {
   EXPECT_FALSE(fit_ground_plane(empty, g, -Eigen::Vector3d::UnitY(), false, GroundConfig{}, nullptr));
   cv::Mat wall(g.size, CV_32FC1, cv::Scalar(30.0));  // a fronto-parallel wall 3.5 m ahead
   EXPECT_FALSE(fit_ground_plane(wall, g, -Eigen::Vector3d::UnitY(), false, GroundConfig{}, nullptr));
+}
+
+TEST(GroundPlane, TheSamePlaneOnOneThreadAndOnSeveral) {
+  // The grid's samples and the vote run in chunks on OpenCV's workers: the plane and its inliers
+  // must not depend on how many there are. A noisy map with a box, with and without the prior.
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 3 * kPi / 180);
+  cv::Mat d = plane_disparity(g, up, 1.6, cv::Rect(300, 300, 500, 250), 2.8);
+  cv::Mat noise(d.size(), CV_32FC1);
+  cv::theRNG().state = 7;
+  cv::randn(noise, 0.0, 0.3);
+  d += noise;
+  struct Fit {
+    std::optional<GroundModel> plane;
+    int inliers = 0;
+  };
+  auto fit = [&](int threads, bool narrow) {
+    const int before = cv::getNumThreads();
+    cv::setNumThreads(threads);
+    Fit f;
+    f.plane =
+        fit_ground_plane(d, g, narrow ? up : -Eigen::Vector3d::UnitY(), narrow, GroundConfig{}, &f.inliers);
+    cv::setNumThreads(before);
+    return f;
+  };
+  for (bool narrow : {true, false}) {
+    const Fit one = fit(1, narrow), several = fit(4, narrow);
+    ASSERT_TRUE(one.plane.has_value()) << narrow;
+    ASSERT_TRUE(several.plane.has_value()) << narrow;
+    EXPECT_GT(one.inliers, 10000) << narrow;
+    EXPECT_EQ(one.inliers, several.inliers) << narrow;
+    EXPECT_EQ(one.plane->d, several.plane->d) << narrow;
+    EXPECT_EQ(one.plane->up, several.plane->up) << narrow;
+  }
 }
 
 TEST(GroundTracker, KeepsThePredictionWhenAMeasurementJumpsAndFollowsTheMotion) {

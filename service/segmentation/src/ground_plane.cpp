@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "parallel_chunks.h"
+
 namespace sov::segmentation {
 namespace {
 
@@ -13,32 +15,73 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinQ = -2.5;   ///< n . r of the nearest ground rows used (z >= h / 2.5)
 constexpr double kMaxQ = -0.02;  ///< ... and of the farthest (near the horizon the line is noise)
 
-/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1), its disparity and its point
-/// X = r * fb / disparity (computed once: every refinement pass reads it).
+/// The least work of a chunk of the parallel passes (parallel_chunks.h).
+constexpr int kMinGridRowsPerChunk = 16;
+constexpr int kMinHeightsPerChunk = 4;  ///< of the vote's lines: a height's row of intercepts
+
+/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1), its disparity, its point
+/// X = r * fb / disparity and its histogram row q = n0 . r (computed once: every refinement pass
+/// reads X, the histogram's range and rows read q).
 struct Sample {
   Eigen::Vector3d r;
   double disparity;
   Eigen::Vector3d X;
+  double q;
 };
 
+/// The grid's pixels with a disparity, in row order. Chunks of grid rows in parallel: each counts
+/// its samples, then writes them at its offset (as points_from_disparity in segmentation_stage.cpp).
 std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step,
-                                 double fb) {
-  std::vector<Sample> out;
-  out.reserve(static_cast<std::size_t>(disparity.rows / step + 1) *
-              static_cast<std::size_t>(disparity.cols / step + 1));
+                                 double fb, const Eigen::Vector3d& n0) {
   const double inv_f = 1.0 / g.f_px;
-  for (int v = step / 2; v < disparity.rows; v += step) {
-    const float* row = disparity.ptr<float>(v);
-    const double y = (v + 0.5 - g.cy) * inv_f;  // pixel centre: FORMATS.md puts the origin at the corner
-    for (int u = step / 2; u < disparity.cols; u += step) {
-      const float d = row[u];
-      if (!(d > 0)) continue;
-      const Eigen::Vector3d r((u + 0.5 - g.cx) * inv_f, y, 1.0);
-      const double disp = d;
-      out.push_back({r, disp, r * (fb / disp)});
+  const int first = step / 2;
+  const Chunks chunks((disparity.rows - first + step - 1) / step, kMinGridRowsPerChunk);
+  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::size_t n = 0;
+    for (int v = first + begin * step; v < first + end * step; v += step) {
+      const float* row = disparity.ptr<float>(v);
+      for (int u = first; u < disparity.cols; u += step) n += row[u] > 0 ? 1 : 0;
+    }
+    offset[static_cast<std::size_t>(chunk) + 1] = n;
+  });
+  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
+  std::vector<Sample> out(offset.back());
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    std::size_t k = offset[static_cast<std::size_t>(chunk)];
+    for (int v = first + begin * step; v < first + end * step; v += step) {
+      const float* row = disparity.ptr<float>(v);
+      const double y = (v + 0.5 - g.cy) * inv_f;  // pixel centre: FORMATS.md puts the origin at the corner
+      for (int u = first; u < disparity.cols; u += step) {
+        const float d = row[u];
+        if (!(d > 0)) continue;
+        const Eigen::Vector3d r((u + 0.5 - g.cx) * inv_f, y, 1.0);
+        const double disp = d;
+        out[k++] = {r, disp, r * (fb / disp), n0.dot(r)};
+      }
+    }
+  });
+  return out;
+}
+
+/// The vote over a grid of lines (camera heights hs, outer, by intercepts cs): updates the best
+/// line with the first of the grid's order whose score beats best_score, as the serial loops over
+/// it would. The scores (integers: the same whichever thread counts them) in parallel.
+template <typename Score>
+void vote(const std::vector<double>& hs, const std::vector<double>& cs, double fb, const Score& score_of,
+          int& best_score, double& best_h, double& best_c) {
+  std::vector<int> scores(hs.size() * cs.size());
+  parallel_chunks(Chunks(static_cast<int>(hs.size()), kMinHeightsPerChunk), [&](int, int begin, int end) {
+    for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+      for (std::size_t j = 0; j < cs.size(); ++j) scores[i * cs.size() + j] = score_of(-fb / hs[i], cs[j]);
+    }
+  });
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    for (std::size_t j = 0; j < cs.size(); ++j) {
+      const int score = scores[i * cs.size() + j];
+      if (score > best_score) best_score = score, best_h = hs[i], best_c = cs[j];
     }
   }
-  return out;
 }
 
 /// The plane m . r = disparity (m = a * up + c * e_z) as a GroundModel; nullopt when degenerate.
@@ -92,7 +135,7 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   }
   const double fb = g.f_px * g.baseline_m;
   const Eigen::Vector3d n0 = up_prior.normalized();
-  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step), fb);
+  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step), fb, n0);
 
   // The V-disparity with gravity-aligned rows: row q = n0 . r (constant along the horizon's
   // direction), column = disparity. The ground is the line disparity = a * q + c, a = -fb / height,
@@ -100,8 +143,7 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   const double dq = config.histogram_step / g.f_px;
   double q_lo = kMaxQ, q_hi = kMinQ;
   for (const Sample& s : samples) {
-    const double q = n0.dot(s.r);
-    if (q >= kMinQ && q < kMaxQ) q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q);
+    if (s.q >= kMinQ && s.q < kMaxQ) q_lo = std::min(q_lo, s.q), q_hi = std::max(q_hi, s.q);
   }
   if (q_hi <= q_lo) return std::nullopt;
   const int rows = static_cast<int>((q_hi - q_lo) / dq) + 1;
@@ -110,9 +152,8 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   cv::Mat hist = cv::Mat::zeros(rows, cols, CV_32SC1);
   std::vector<int> row_count(static_cast<std::size_t>(rows), 0);
   for (const Sample& s : samples) {
-    const double q = n0.dot(s.r);
-    if (q < kMinQ || q >= kMaxQ) continue;
-    const int qi = static_cast<int>((q - q_lo) / dq), di = static_cast<int>(s.disparity / bin);
+    if (s.q < kMinQ || s.q >= kMaxQ) continue;
+    const int qi = static_cast<int>((s.q - q_lo) / dq), di = static_cast<int>(s.disparity / bin);
     if (qi >= 0 && qi < rows && di < cols) ++hist.at<int>(qi, di), ++row_count[static_cast<std::size_t>(qi)];
   }
   std::vector<int> used_rows;
@@ -137,21 +178,17 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   const double c_step = narrow ? bin : 4 * bin;
   int best_score = 0;
   double best_h = 0, best_c = 0;
-  for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + 4 * bin * h / fb) {
-    for (double c = -c_max; c <= c_max + 1e-9; c += 2 * c_step) {
-      const int score = score_of(-fb / h, c);
-      if (score > best_score) best_score = score, best_h = h, best_c = c;
-    }
-  }
+  std::vector<double> hs, cs;
+  for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + 4 * bin * h / fb) hs.push_back(h);
+  for (double c = -c_max; c <= c_max + 1e-9; c += 2 * c_step) cs.push_back(c);
+  vote(hs, cs, fb, score_of, best_score, best_h, best_c);
   if (best_score > 0) {
     const double h_lo = best_h / (1.0 + 4 * bin * best_h / fb), h_hi = best_h * (1.0 + 4 * bin * best_h / fb);
     const double c_lo = best_c - 2 * c_step, c_hi = best_c + 2 * c_step;
-    for (double h = h_lo; h <= h_hi; h *= 1.0 + bin * h / fb) {
-      for (double c = c_lo; c <= c_hi + 1e-9; c += c_step) {
-        const int score = score_of(-fb / h, c);
-        if (score > best_score) best_score = score, best_h = h, best_c = c;
-      }
-    }
+    hs.clear(), cs.clear();
+    for (double h = h_lo; h <= h_hi; h *= 1.0 + bin * h / fb) hs.push_back(h);
+    for (double c = c_lo; c <= c_hi + 1e-9; c += c_step) cs.push_back(c);
+    vote(hs, cs, fb, score_of, best_score, best_h, best_c);
   }
   const double best_a = -fb / std::max(best_h, 1e-6);
   if (best_score <= 0) return std::nullopt;
