@@ -30,22 +30,20 @@ struct Sample {
 };
 
 /// The grid's pixels with a disparity, in row order. Chunks of grid rows in parallel: each counts
-/// its samples, then writes them at its offset (as points_from_disparity in segmentation_stage.cpp).
+/// its samples, then writes them at its offset (chunk_offsets).
 std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step,
                                  double fb, const Eigen::Vector3d& n0) {
   const double inv_f = 1.0 / g.f_px;
   const int first = step / 2;
   const Chunks chunks((disparity.rows - first + step - 1) / step, kMinGridRowsPerChunk);
-  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
-  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+  const std::vector<std::size_t> offset = chunk_offsets(chunks, [&](int, int begin, int end) {
     std::size_t n = 0;
     for (int v = first + begin * step; v < first + end * step; v += step) {
       const float* row = disparity.ptr<float>(v);
       for (int u = first; u < disparity.cols; u += step) n += row[u] > 0 ? 1 : 0;
     }
-    offset[static_cast<std::size_t>(chunk) + 1] = n;
+    return n;
   });
-  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
   std::vector<Sample> out(offset.back());
   parallel_chunks(chunks, [&](int chunk, int begin, int end) {
     std::size_t k = offset[static_cast<std::size_t>(chunk)];

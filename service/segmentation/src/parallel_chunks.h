@@ -5,7 +5,9 @@
 // passes side by side (side_by_side). Internal to the component.
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core/utility.hpp>
 
@@ -38,6 +40,19 @@ void parallel_chunks(const Chunks& chunks, Body&& body) {
   cv::parallel_for_(cv::Range(0, chunks.count), [&](const cv::Range& r) {
     for (int c = r.start; c < r.end; ++c) body(c, chunks.begin(c), chunks.end(c));
   });
+}
+
+/// Where each chunk of a pass that keeps some of its items writes them, so that they lie in the
+/// serial loop's order: count(chunk, begin, end) returns how many the chunk keeps (the chunks in
+/// parallel); the chunk then writes its items from offsets[chunk] on. offsets.back() is the total.
+template <typename Count>
+std::vector<std::size_t> chunk_offsets(const Chunks& chunks, Count&& count) {
+  std::vector<std::size_t> offsets(static_cast<std::size_t>(chunks.count) + 1, 0);
+  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+    offsets[static_cast<std::size_t>(chunk) + 1] = count(chunk, begin, end);
+  });
+  for (std::size_t c = 1; c < offsets.size(); ++c) offsets[c] += offsets[c - 1];
+  return offsets;
 }
 
 /// Runs first() and second() side by side on OpenCV's workers, and returns when both are done;

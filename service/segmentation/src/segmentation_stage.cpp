@@ -19,23 +19,22 @@ constexpr int kMinRowPairsPerChunk = 16;  // parallel_chunks.h
 
 /// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
 /// with a disparity, as the fused model would hold it at half resolution. Chunks of rows in
-/// parallel: each counts its points, then writes them at its offset, in row order, into `out`
-/// (which keeps its memory from frame to frame: no list of a chunk's own to allocate and copy).
+/// parallel: each counts its points, then writes them at its offset (chunk_offsets), in row
+/// order, into `out` (which keeps its memory from frame to frame: no list of a chunk's own to
+/// allocate and copy).
 void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                            std::vector<fusion::SegmentationPoint>& out) {
   const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
   const auto kept = [&](float d) { return d > 0 && !(fb / d < 0.3); };
   const Chunks chunks(disparity.rows / 2, kMinRowPairsPerChunk);
-  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
-  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+  const std::vector<std::size_t> offset = chunk_offsets(chunks, [&](int, int begin, int end) {
     std::size_t n = 0;
     for (int v = 2 * begin; v < 2 * end; v += 2) {
       const float* row = disparity.ptr<float>(v);
       for (int u = 0; u + 1 < disparity.cols; u += 2) n += kept(row[u]) ? 1 : 0;
     }
-    offset[static_cast<std::size_t>(chunk) + 1] = n;
+    return n;
   });
-  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
   if (out.capacity() < offset.back()) {
     // Grown with room to spare, and without copying the old points (all rewritten below): the next
     // cold frames, a little larger, then fit.
