@@ -227,6 +227,33 @@ TEST(FreeSpace, SparseOutliersDoNotBlockADensePatchDoes) {
   EXPECT_NE(b->azimuth_deg, 0);
 }
 
+TEST(PolarBlockers, ACallsCellsDoNotCarryIntoTheNext) {
+  // The map is kept from call to call: a call must see it empty whatever the one before held.
+  const GroundModel level;  // camera frame = heading frame: forward z, right x
+  auto patch = [](float x0, float z) {
+    std::vector<Eigen::Vector3f> pts;
+    for (float x = x0; x < x0 + 0.3f; x += 0.01f)
+      for (float y = -0.5f; y < 0.5f; y += 0.01f) pts.emplace_back(x, y, z);
+    return pts;
+  };
+  const std::vector<Eigen::Vector3f> a = patch(-0.15f, 3.0f), b = patch(0.9f, 2.0f);
+  const std::vector<float> wa(a.size(), 0.001f), wb(b.size(), 0.001f);
+  const FreeSpaceConfig config;
+  const SceneVolume voi;
+  const std::vector<PolarBlocker> first = polar_blockers(a, wa, {}, level, config, voi);
+  const std::vector<PolarBlocker> other = polar_blockers(b, wb, {}, level, config, voi);
+  const std::vector<PolarBlocker> again = polar_blockers(a, wa, {}, level, config, voi);
+  EXPECT_TRUE(polar_blockers({}, {}, {}, level, config, voi).empty());
+  ASSERT_FALSE(first.empty());
+  ASSERT_FALSE(other.empty());
+  ASSERT_EQ(first.size(), again.size());
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    EXPECT_EQ(first[k].forward, again[k].forward) << k;
+    EXPECT_EQ(first[k].lateral, again[k].lateral) << k;
+  }
+  for (const PolarBlocker& p : first) EXPECT_NEAR(p.forward, 3.0f, 0.01f);  // none of b's (2 m ahead)
+}
+
 TEST(FreeSpace, AConfirmedHoleBlocks) {
   Scene s;
   NegativeResult neg;

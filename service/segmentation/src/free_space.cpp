@@ -30,14 +30,24 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
                                          const GroundModel& ground, const FreeSpaceConfig& config,
                                          const SceneVolume& voi) {
   std::vector<PolarBlocker> out;
-  if (!(config.theta_bin_deg > 0) || !(config.range_bin_m > 0)) return out;
+  const std::size_t n = points.size() + always.size();
+  if (n == 0 || !(config.theta_bin_deg > 0) || !(config.range_bin_m > 0)) return out;
   // Azimuth all round (a corridor turned 40 deg sees points 90 deg off the heading); range out to
   // twice the VOI's depth, beyond which nothing can cut a corridor capped at forward_m within
   // +-60 deg of it.
   const int n_theta = static_cast<int>(std::ceil(360.0f / config.theta_bin_deg));
   const float max_range = 2 * voi.forward_m;
   const int n_range = static_cast<int>(std::ceil(max_range / config.range_bin_m));
-  std::vector<Cell> map(static_cast<std::size_t>(n_theta) * n_range);
+  // The map, kept from call to call by the calling thread (a new one is 1 MB to clear), clear
+  // between calls: only the cells a call touched are reset at its end, and only they are scanned.
+  thread_local std::vector<Cell> map_buffer;
+  thread_local std::vector<int> touched_buffer;
+  std::vector<Cell>& map = map_buffer;
+  std::vector<int>& touched = touched_buffer;
+  if (map.size() != static_cast<std::size_t>(n_theta) * n_range) {
+    map.assign(static_cast<std::size_t>(n_theta) * n_range, Cell{});
+  }
+  touched.clear();
   const Eigen::Vector3f fwd = ground.forward.cast<float>(), right = ground.right.cast<float>();
   const float big = std::max(config.min_cell_area_m2, 1e-6f);
   // Each point's cell and azimuth (a hypot and an atan2 a point, the most of the work) in
@@ -46,7 +56,6 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
     int cell = -1;  ///< -1: out of range
     float theta = 0, f = 0, l = 0;
   };
-  const std::size_t n = points.size() + always.size();
   // The calling thread's buffer, kept from call to call: a new one of some MB a call costs its
   // page faults (seen in the cold start's frames). The workers reach it through the reference
   // (the thread_local's name in their code would be their own, empty one).
@@ -74,6 +83,7 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
     if (p.cell < 0) continue;
     const float w = i < points.size() ? (i < weight.size() ? weight[i] : big) : big;
     Cell& c = map[static_cast<std::size_t>(p.cell)];
+    if (c.theta_hi == Cell{}.theta_hi) touched.push_back(p.cell);  // its first point (theta is 0..360)
     c.weight += w;
     if (p.theta < c.theta_lo) c.theta_lo = p.theta, c.lo = {p.f, p.l};
     if (p.theta > c.theta_hi) c.theta_hi = p.theta, c.hi = {p.f, p.l};
@@ -85,19 +95,22 @@ std::vector<PolarBlocker> polar_blockers(const std::vector<Eigen::Vector3f>& poi
     ti = (ti + n_theta) % n_theta;  // azimuth wraps round
     return ri < 0 || ri >= n_range ? 0.0f : map[static_cast<std::size_t>(ti) * n_range + ri].weight;
   };
-  for (int ti = 0; ti < n_theta; ++ti) {
-    for (int ri = 0; ri < n_range; ++ri) {
-      const Cell& c = map[static_cast<std::size_t>(ti) * n_range + ri];
-      if (!(c.weight > 0)) continue;
-      float support = 0;
-      for (int dt = -1; dt <= 1; ++dt) {
-        for (int dr = -1; dr <= 1; ++dr) support += weight_at(ti + dt, ri + dr);
-      }
-      if (support < config.min_cell_area_m2) continue;
-      out.push_back(c.lo);
-      if (c.theta_hi > c.theta_lo) out.push_back(c.hi);
+  // The cells with points in the map's order (azimuth, then range), as a scan of every cell finds
+  // them; the untouched ones hold no weight.
+  std::sort(touched.begin(), touched.end());
+  for (const int cell : touched) {
+    const Cell& c = map[static_cast<std::size_t>(cell)];
+    if (!(c.weight > 0)) continue;
+    const int ti = cell / n_range, ri = cell % n_range;
+    float support = 0;
+    for (int dt = -1; dt <= 1; ++dt) {
+      for (int dr = -1; dr <= 1; ++dr) support += weight_at(ti + dt, ri + dr);
     }
+    if (support < config.min_cell_area_m2) continue;
+    out.push_back(c.lo);
+    if (c.theta_hi > c.theta_lo) out.push_back(c.hi);
   }
+  for (const int cell : touched) map[static_cast<std::size_t>(cell)] = Cell{};
   return out;
 }
 
@@ -120,6 +133,12 @@ void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& confi
   std::vector<Eigen::Vector3f> kept;
   std::vector<float> kept_weight;
   std::vector<int> kept_age;
+  // Room for all (this frame's and the remembered ones) at once: no copies as they grow.
+  kept.reserve(points.size() + points_.size());
+  kept_weight.reserve(points.size() + points_.size());
+  kept_age.reserve(points.size() + points_.size());
+  points.reserve(points.size() + points_.size());
+  weight.reserve(weight.size() + points_.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (i >= remember.size() || remember[i] == 0) continue;
     kept.push_back(points[i]);
@@ -133,8 +152,9 @@ void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& confi
     const auto f = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
     const auto w = static_cast<float>(g.size.width), h = static_cast<float>(g.size.height);
     for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (age_[i] >= config.memory_frames) continue;  // too old: not moved at all
       const Eigen::Vector3f X = T * points_[i];
-      if (age_[i] >= config.memory_frames || fwd.dot(X) <= -config.keep_behind_m) continue;
+      if (fwd.dot(X) <= -config.keep_behind_m) continue;
       if (X.z() > 0.1f) {
         const float u = f * X.x() / X.z() + cx, v = f * X.y() / X.z() + cy;
         if (u >= 0 && v >= 0 && u < w && v < h) continue;  // in view: this frame's points say what is there
