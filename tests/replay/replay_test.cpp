@@ -183,6 +183,41 @@ TEST(SovdReplay, OneOpenCvThreadGivesTheSameDisparityAsEveryCore) {
   EXPECT_EQ(compared, 2);
 }
 
+TEST(SovdReplay, OneOpenCvThreadGivesTheSameScenesAndLabelsAsEveryCore) {
+  // The segmentation runs passes side by side on the cores (parallel_chunks.h side_by_side): the
+  // scenes and labels must be those of one thread. 7 frames: the cold start's 5 and warm ones.
+  TempDir tmp;
+  ASSERT_EQ(simulate_boxes_and_poles(tmp, 7).exit_code, 0);
+  for (const char* threads : {"", " --threads 1"}) {
+    const auto dir = tmp / (*threads ? "one" : "all");
+    const auto r =
+        test::run_command(sovd() + " replay " + (tmp / "rec").string() + threads + " --scene-log " +
+                              (dir / "scene.jsonl").string() + " --labels-dir " + dir.string(),
+                          tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  // The stage times (and the health they set) differ from run to run.
+  const auto untimed = [](const fs::path& file) {
+    std::vector<std::string> out;
+    for (const std::string& line : lines_of(file)) out.push_back(line.substr(0, line.find(",\"stages_ms\"")));
+    return out;
+  };
+  const auto one = untimed(tmp / "one" / "scene.jsonl");
+  EXPECT_EQ(one.size(), 7u);
+  EXPECT_EQ(untimed(tmp / "all" / "scene.jsonl"), one);
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(tmp / "all")) {
+    if (entry.path().extension() != ".png") continue;
+    const cv::Mat all = cv::imread(entry.path().string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat other = cv::imread((tmp / "one" / entry.path().filename()).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(all.empty());
+    ASSERT_EQ(all.size(), other.size());
+    EXPECT_EQ(cv::countNonZero(all != other), 0) << entry.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 7);
+}
+
 std::vector<std::uint8_t> from_hex(const std::string& hex) {
   std::vector<std::uint8_t> out;
   for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {

@@ -1,5 +1,6 @@
 #include "sov/segmentation/segmentation_stage.h"
 
+#include <mutex>
 #include <utility>
 
 #include "free_space.h"
@@ -161,20 +162,29 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.previous_labels = &m.previous_labels;
 
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
-  NegativeResult neg = m.negatives.process(ctx, m.ids);
-
-  // The obstacles (serial) beside the free space and the ground's painting: both read the context
-  // and the negatives' result only, and write their own outputs; the obstacles alone draw ids.
+  // Side by side: the negatives then the obstacles (serial both; the negatives draw their ids
+  // first, as they always have), and the ground's painting then the free space, which reads the
+  // negatives' result: it finds them done (once_flag: or runs them itself, when it comes first).
+  // The rest reads the context only and writes outputs of its own.
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
+  NegativeResult neg;
+  std::once_flag negatives_found;
+  const auto find_negatives = [&] {
+    std::call_once(negatives_found, [&] { neg = m.negatives.process(ctx, m.ids); });
+  };
   ObstacleResult obs;
   out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
   cv::Mat loose_ground;
-  side_by_side([&] { obs = m.obstacles.process(ctx, m.ids); },
-               [&] {
-                 out.free_space =
-                     find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
-                 paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
-               });
+  side_by_side(
+      [&] {
+        find_negatives();
+        obs = m.obstacles.process(ctx, m.ids);
+      },
+      [&] {
+        paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+        find_negatives();
+        out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
+      });
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
       out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
