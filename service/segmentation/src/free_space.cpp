@@ -129,21 +129,15 @@ double corridor_depth(const std::vector<PolarBlocker>& blockers, double azimuth_
 void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& config,
                            std::vector<Eigen::Vector3f>& points, std::vector<float>& weight,
                            const std::vector<std::uint8_t>& remember) {
-  // This frame's points to remember, age 0.
-  std::vector<Eigen::Vector3f> kept;
-  std::vector<float> kept_weight;
-  std::vector<int> kept_age;
-  // Room for all (this frame's and the remembered ones) at once: no copies as they grow.
-  kept.reserve(points.size() + points_.size());
-  kept_weight.reserve(points.size() + points_.size());
-  kept_age.reserve(points.size() + points_.size());
-  points.reserve(points.size() + points_.size());
-  weight.reserve(weight.size() + points_.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  // This frame's points to remember, age 0, then the remembered ones still out of view, a frame
+  // older; those are appended to `points` too. Written by index into vectors sized once (at most
+  // all of them), then cut to what was written: no growth, one store a point and vector.
+  const std::size_t n_now = points.size();
+  kept_.resize(n_now + memory_.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_now; ++i) {
     if (i >= remember.size() || remember[i] == 0) continue;
-    kept.push_back(points[i]);
-    kept_weight.push_back(weight[i]);
-    kept_age.push_back(0);
+    kept_[k++] = {points[i], weight[i], 0};
   }
   if (ctx.ground && ctx.motion_confidence > 0 && config.memory_frames > 0) {
     const Eigen::Isometry3f T = ctx.T_curr_prev.cast<float>();
@@ -151,24 +145,27 @@ void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& confi
     const pipeline::RectifiedGeometry& g = ctx.geometry;
     const auto f = static_cast<float>(g.f_px), cx = static_cast<float>(g.cx), cy = static_cast<float>(g.cy);
     const auto w = static_cast<float>(g.size.width), h = static_cast<float>(g.size.height);
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      if (age_[i] >= config.memory_frames) continue;  // too old: not moved at all
-      const Eigen::Vector3f X = T * points_[i];
+    points.resize(n_now + memory_.size());
+    weight.resize(n_now + memory_.size());
+    std::size_t out = n_now;
+    for (const Remembered& r : memory_) {
+      if (r.age >= config.memory_frames) continue;  // too old: not moved at all
+      const Eigen::Vector3f X = T * r.X;
       if (fwd.dot(X) <= -config.keep_behind_m) continue;
       if (X.z() > 0.1f) {
         const float u = f * X.x() / X.z() + cx, v = f * X.y() / X.z() + cy;
         if (u >= 0 && v >= 0 && u < w && v < h) continue;  // in view: this frame's points say what is there
       }
-      points.push_back(X);
-      weight.push_back(weight_[i]);
-      kept.push_back(X);
-      kept_weight.push_back(weight_[i]);
-      kept_age.push_back(age_[i] + 1);
+      points[out] = X;
+      weight[out] = r.weight;
+      ++out;
+      kept_[k++] = {X, r.weight, r.age + 1};
     }
+    points.resize(out);
+    weight.resize(out);
   }
-  points_ = std::move(kept);
-  weight_ = std::move(kept_weight);
-  age_ = std::move(kept_age);
+  kept_.resize(k);
+  std::swap(memory_, kept_);
 }
 
 std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,

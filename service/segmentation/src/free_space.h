@@ -60,16 +60,20 @@ class BlockerMemory {
  public:
   /// Moves the remembered points into this frame (ctx.T_curr_prev) and keeps those that project
   /// outside the image, lie less than keep_behind_m behind the foot point and were last seen at
-  /// most memory_frames ago; appends them to `points`/`weight` (this frame's obstacle points),
-  /// then remembers the kept ones and this frame's points flagged in `remember`. Without a plane
-  /// or a known motion it forgets what it held.
+  /// most memory_frames ago; appends them to `points`/`weight` (this frame's obstacle points, one
+  /// weight a point), then remembers the kept ones and this frame's points flagged in `remember`.
+  /// Without a plane or a known motion it forgets what it held.
   void update(const FrameContext& ctx, const FreeSpaceConfig& config, std::vector<Eigen::Vector3f>& points,
               std::vector<float>& weight, const std::vector<std::uint8_t>& remember);
 
  private:
-  std::vector<Eigen::Vector3f> points_;
-  std::vector<float> weight_;
-  std::vector<int> age_;  ///< frames since the point was last in the image
+  struct Remembered {
+    Eigen::Vector3f X;
+    float weight = 0;
+    int age = 0;  ///< frames since the point was last in the image
+  };
+  std::vector<Remembered> memory_;
+  std::vector<Remembered> kept_;  ///< the next memory while it is built (its room kept)
 };
 
 /// The best free direction of the frame; `memory` (may be null) carries obstacle points out of
