@@ -22,12 +22,20 @@ for seed in $seeds; do
       --width "$width" --height "$height" --out "$rec" >/dev/null
     : >"$out/run.txt"
     "$bin/sov-bench" "$rec" --stage segmentation --times "$out/run.txt" >"$out/bench_${scenario}_s${seed}.txt"
-    awk '$2 == "segmentation" {print $3}' "$out/run.txt" >>"$times"
+    awk '$2 == "segmentation" {print $3, $1}' "$out/run.txt" >>"$times"
     echo "$scenario seed $seed: $(grep '^segmentation at' "$out/bench_${scenario}_s${seed}.txt")"
   done
 done
-# Nearest rank as sov::eval::percentile: index round(p * (n - 1)) of the sorted times, from 0.
-sort -g "$times" | awk '{v[NR - 1] = $1} END {
-  if (NR == 0) exit 1
-  m = v[int(0.50 * (NR - 1) + 0.5)]; p = v[int(0.95 * (NR - 1) + 0.5)]
-  printf "all runs: %d frames, segmentation median %.2f ms, p95 %.2f ms (budget 10 ms)\n", NR, m, p }'
+# Nearest rank as sov::eval::percentile: index round(p * (n - 1)) of the sorted times, from 0. Then
+# the same over each run's first 5 frames (the cold start: the segmentation set is the whole
+# disparity until the fused model has confident points, SegmentationConfig::cold_start_frames) and
+# over the others: 5 frames of a run's 40-60 are 8-12 % of them, so the slowest ones set the p95.
+summary() {
+  sort -g | awk -v what="$1" '{v[NR - 1] = $1; if ($1 > 10) over++} END {
+    if (NR == 0) exit 1
+    m = v[int(0.50 * (NR - 1) + 0.5)]; p = v[int(0.95 * (NR - 1) + 0.5)]
+    printf "%s: %d frames, segmentation median %.2f ms, p95 %.2f ms (budget 10 ms), %d over\n", what, NR, m, p, over }'
+}
+summary "all runs" <"$times"
+awk '$2 < 5' "$times" | summary "  first 5 frames of each run (cold start)"
+awk '$2 >= 5' "$times" | summary "  the other frames"
