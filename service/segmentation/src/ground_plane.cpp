@@ -23,6 +23,11 @@ constexpr int kMinHeightsPerChunk = 4;  ///< of the vote's lines: a height's row
 /// X = r * fb / disparity and its histogram row q = n0 . r (computed once: every refinement pass
 /// reads X, the histogram's range and rows read q).
 struct Sample {
+  /// Left uninitialised: grid_samples writes every one it sizes (a zeroed vector of some 50k would
+  /// be 3.5 MB cleared a frame for nothing).
+  Sample() {}  // NOLINT(modernize-use-equals-default): = default would zero them in out(n)
+  Sample(const Eigen::Vector3d& r_, double disparity_, const Eigen::Vector3d& X_, double q_)
+      : r(r_), disparity(disparity_), X(X_), q(q_) {}
   Eigen::Vector3d r;
   double disparity;
   Eigen::Vector3d X;
