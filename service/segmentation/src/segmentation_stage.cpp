@@ -1,5 +1,6 @@
 #include "sov/segmentation/segmentation_stage.h"
 
+#include <mutex>
 #include <utility>
 
 #include "free_space.h"
@@ -19,23 +20,22 @@ constexpr int kMinRowPairsPerChunk = 16;  // parallel_chunks.h
 
 /// The current disparity as a segmentation set (cold start): every 2x2 block's top-left pixel
 /// with a disparity, as the fused model would hold it at half resolution. Chunks of rows in
-/// parallel: each counts its points, then writes them at its offset, in row order, into `out`
-/// (which keeps its memory from frame to frame: no list of a chunk's own to allocate and copy).
+/// parallel: each counts its points, then writes them at its offset (chunk_offsets), in row
+/// order, into `out` (which keeps its memory from frame to frame: no list of a chunk's own to
+/// allocate and copy).
 void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                            std::vector<fusion::SegmentationPoint>& out) {
   const double fb = g.f_px * g.baseline_m, inv_f = 1.0 / g.f_px;
   const auto kept = [&](float d) { return d > 0 && !(fb / d < 0.3); };
   const Chunks chunks(disparity.rows / 2, kMinRowPairsPerChunk);
-  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks.count) + 1, 0);
-  parallel_chunks(chunks, [&](int chunk, int begin, int end) {
+  const std::vector<std::size_t> offset = chunk_offsets(chunks, [&](int, int begin, int end) {
     std::size_t n = 0;
     for (int v = 2 * begin; v < 2 * end; v += 2) {
       const float* row = disparity.ptr<float>(v);
       for (int u = 0; u + 1 < disparity.cols; u += 2) n += kept(row[u]) ? 1 : 0;
     }
-    offset[static_cast<std::size_t>(chunk) + 1] = n;
+    return n;
   });
-  for (std::size_t c = 1; c < offset.size(); ++c) offset[c] += offset[c - 1];
   if (out.capacity() < offset.back()) {
     // Grown with room to spare, and without copying the old points (all rewritten below): the next
     // cold frames, a little larger, then fit.
@@ -127,12 +127,6 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.T_curr_prev = in.motion->T_curr_prev;
     ctx.motion_confidence = in.motion->confidence;
   }
-  const GroundEstimate ge =
-      m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
-  ctx.ground = ge.plane;
-  out.ground_measured = ge.source == GroundSource::kMeasured;
-  if (ge.plane) out.ground = ge.plane->plane();
-
   if (in.fused == nullptr || in.fused->model_reset) {
     m.frames_since_model_start = 0;
   } else {
@@ -140,14 +134,25 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   }
   const bool fused_has_points = in.fused != nullptr && !in.fused->points.empty();
   const bool warm = fused_has_points && m.frames_since_model_start >= m.config.cold_start_frames;
-  if (warm || !m.config.cold_start_from_disparity) {
-    static const std::vector<fusion::SegmentationPoint> kNone;
-    ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
-  } else {
-    points_from_disparity(disp.disparity, geo, m.cold_points);
+  const bool cold = !warm && m.config.cold_start_from_disparity;
+  // The ground fit (serial) and the cold start's points read the disparity only: side by side.
+  GroundEstimate ge;
+  const auto fit_ground = [&] {
+    ge = m.ground.update(disp.disparity, geo, down_cam, ctx.T_curr_prev, ctx.motion_confidence);
+  };
+  if (cold) {
+    side_by_side(fit_ground, [&] { points_from_disparity(disp.disparity, geo, m.cold_points); });
     ctx.points = &m.cold_points;
     out.used_cold_start = true;
+  } else {
+    fit_ground();
+    static const std::vector<fusion::SegmentationPoint> kNone;
+    ctx.points = in.fused != nullptr ? &in.fused->points : &kNone;
   }
+  ctx.ground = ge.plane;
+  out.ground_measured = ge.source == GroundSource::kMeasured;
+  if (ge.plane) out.ground = ge.plane->plane();
+
   if (in.dynamics != nullptr && !in.dynamics->superpixel_labels.empty()) {
     ctx.superpixels = in.dynamics->superpixel_labels;
     ctx.superpixel_scale = std::max(1, in.dynamics->superpixel_scale);
@@ -157,14 +162,29 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.previous_labels = &m.previous_labels;
 
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
-  NegativeResult neg = m.negatives.process(ctx, m.ids);
-  ObstacleResult obs = m.obstacles.process(ctx, m.ids);
-  out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
-
+  // Side by side: the negatives then the obstacles (serial both; the negatives draw their ids
+  // first, as they always have), and the ground's painting then the free space, which reads the
+  // negatives' result: it finds them done (once_flag: or runs them itself, when it comes first).
+  // The rest reads the context only and writes outputs of its own.
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
+  NegativeResult neg;
+  std::once_flag negatives_found;
+  const auto find_negatives = [&] {
+    std::call_once(negatives_found, [&] { neg = m.negatives.process(ctx, m.ids); });
+  };
+  ObstacleResult obs;
   out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
   cv::Mat loose_ground;
-  paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+  side_by_side(
+      [&] {
+        find_negatives();
+        obs = m.obstacles.process(ctx, m.ids);
+      },
+      [&] {
+        paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+        find_negatives();
+        out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
+      });
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
       out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
