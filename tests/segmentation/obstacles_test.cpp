@@ -4,6 +4,7 @@
 #include "obstacles.h"
 
 #include <algorithm>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -586,8 +587,33 @@ TEST(Obstacles, ABoxJustPastTheVolumesFarBoundIsNoObjectOneJustInsideIs) {
   EXPECT_NEAR(objects[0].center[2], 4.7, 0.01);
 }
 
+/// A walk of 5 frames: the camera walks 0.1 m a frame (T_curr_prev) towards a static box and a
+/// person walking right; a new box comes in frame 3. The scene of `frame`, its points carrying
+/// their previous pixels from frame 1 on.
+SyntheticScene walk_scene(int frame, const Eigen::Isometry3d& T_curr_prev) {
+  SyntheticScene scene;
+  const float step = 0.1f * static_cast<float>(frame);
+  scene.add({0.6f, 1.1f, 0.0f, 0.9f, 4.0f - step});
+  scene.add({-1.2f + step, -0.8f + step, 0.0f, 1.7f, 3.5f - step, true});
+  if (frame == 3) scene.add({-2.0f, -1.6f, 0.0f, 1.0f, 2.0f});  // a new box
+  if (frame > 0) scene.set_previous_pixels(T_curr_prev);
+  return scene;
+}
+
+/// The walk's context of `frame`: from frame 1 on with the motion and the previous labels.
+FrameContext walk_context(SyntheticScene& scene, int frame, const Eigen::Isometry3d& T_curr_prev,
+                          const cv::Mat& previous_labels) {
+  FrameContext ctx = scene.context();
+  if (frame > 0) {
+    ctx.T_curr_prev = T_curr_prev;
+    ctx.motion_confidence = 1;
+    ctx.previous_labels = &previous_labels;
+  }
+  return ctx;
+}
+
 TEST(Obstacles, IdsStayAcrossFramesThroughThePointsAndForPeopleThroughTheBoxes) {
-  // The camera walks 0.1 m a frame towards a static box and a person walking right.
+  // The walk (walk_scene).
   ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
   IdAllocator ids;
   cv::Mat previous_labels;
@@ -595,18 +621,8 @@ TEST(Obstacles, IdsStayAcrossFramesThroughThePointsAndForPeopleThroughTheBoxes) 
   T_curr_prev.translation() = Eigen::Vector3d(0, 0, -0.1);
   int box_id = 0, person_id = 0;
   for (int frame = 0; frame < 5; ++frame) {
-    SyntheticScene scene;
-    const float step = 0.1f * static_cast<float>(frame);
-    scene.add({0.6f, 1.1f, 0.0f, 0.9f, 4.0f - step});
-    scene.add({-1.2f + step, -0.8f + step, 0.0f, 1.7f, 3.5f - step, true});
-    if (frame == 3) scene.add({-2.0f, -1.6f, 0.0f, 1.0f, 2.0f});  // a new box
-    if (frame > 0) scene.set_previous_pixels(T_curr_prev);
-    FrameContext ctx = scene.context();
-    if (frame > 0) {
-      ctx.T_curr_prev = T_curr_prev;
-      ctx.motion_confidence = 1;
-      ctx.previous_labels = &previous_labels;
-    }
+    SyntheticScene scene = walk_scene(frame, T_curr_prev);
+    const FrameContext ctx = walk_context(scene, frame, T_curr_prev, previous_labels);
     const ObstacleResult r = seg.process(ctx, ids);
     const auto objects = by_x(r.objects);
     ASSERT_EQ(objects.size(), frame == 3 ? 3u : 2u) << "frame " << frame;
@@ -625,6 +641,39 @@ TEST(Obstacles, IdsStayAcrossFramesThroughThePointsAndForPeopleThroughTheBoxes) 
     }
     previous_labels = scene.labels(r.point_object);
   }
+}
+
+TEST(Obstacles, FindDrawsNoIdsAndAssignIdsAfterItIsProcessAfterTheOtherDraws) {
+  // The stage draws the negatives' ids between find and assign_ids (segmentation_stage.cpp): the
+  // objects, ids and points' ids are those of process called after those draws, frame by frame
+  // through the walk (walk_scene).
+  ObstacleSegmenter split(ObstacleConfig{}, SceneVolume{}), whole(ObstacleConfig{}, SceneVolume{});
+  IdAllocator split_ids, whole_ids;
+  cv::Mat previous_labels;
+  Eigen::Isometry3d T_curr_prev = Eigen::Isometry3d::Identity();
+  T_curr_prev.translation() = Eigen::Vector3d(0, 0, -0.1);
+  for (int frame = 0; frame < 5; ++frame) {
+    SyntheticScene scene = walk_scene(frame, T_curr_prev);
+    const FrameContext ctx = walk_context(scene, frame, T_curr_prev, previous_labels);
+    ObstacleCandidates found = split.find(ctx);
+    const int other = split_ids.next();                       // another segmenter's id, drawn after find
+    EXPECT_EQ(other, whole_ids.next()) << "frame " << frame;  // find drew none
+    const ObstacleResult a = split.assign_ids(std::move(found), split_ids);
+    const ObstacleResult b = whole.process(ctx, whole_ids);
+    ASSERT_EQ(a.objects.size(), frame == 3 ? 3u : 2u) << "frame " << frame;
+    ASSERT_EQ(a.objects.size(), b.objects.size()) << "frame " << frame;
+    for (std::size_t k = 0; k < a.objects.size(); ++k) {
+      EXPECT_GT(a.objects[k].id, 0);
+      EXPECT_EQ(a.objects[k].id, b.objects[k].id) << "frame " << frame;
+      EXPECT_TRUE(std::equal(std::begin(a.objects[k].bbox), std::end(a.objects[k].bbox),
+                             std::begin(b.objects[k].bbox)))
+          << "frame " << frame;
+      EXPECT_EQ(a.objects[k].object_class, b.objects[k].object_class) << "frame " << frame;
+    }
+    EXPECT_EQ(a.point_object, b.point_object) << "frame " << frame;
+    previous_labels = scene.labels(b.point_object);
+  }
+  EXPECT_EQ(split_ids.next(), whole_ids.next());  // as many ids drawn in all
 }
 
 TEST(Obstacles, SuperpixelsGiveTheirDominantIdToAllTheirObstaclePoints) {

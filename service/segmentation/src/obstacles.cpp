@@ -199,14 +199,20 @@ void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& 
 }
 
 ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& ids) {
+  return assign_ids(find(ctx), ids);
+}
+
+ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   const auto start = std::chrono::steady_clock::now();
-  ObstacleResult out;
+  ObstacleCandidates found;
+  found.T_curr_prev = ctx.T_curr_prev;
+  ObstacleResult& out = found.result;
   const std::size_t n = ctx.points ? ctx.points->size() : 0;
+  found.points = n;
   out.point_object.assign(n, 0);
   if (n == 0 || !(ctx.geometry.f_px > 0) || !(ctx.geometry.baseline_m > 0)) {
-    (void)tracker_.assign({}, ctx.T_curr_prev, ids);
-    previous_walls_.clear();
-    return out;
+    previous_walls_.clear();  // (assign_ids then tells the tracker of a frame without candidates)
+    return found;
   }
   const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config_, voi_);
   // Walls first; the rest through the U-disparity; the walls' points as regions of their own.
@@ -239,8 +245,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
       members[static_cast<std::size_t>(regions.point_region[i])].push_back(static_cast<int>(i));
     }
   }
-  std::vector<TrackCandidate> candidates;
-  std::vector<std::size_t> kept;
+  std::vector<TrackCandidate>& candidates = found.candidates;
   const std::vector<int> past = points_past_far_bound(ctx, config_, voi_);
   for (std::size_t r = 0; r < members.size(); ++r) {
     // Merged hanging regions bring their halos along: the object is the rows they fill.
@@ -277,22 +282,36 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);
     out.objects.push_back(o);
-    kept.push_back(r);
-  }
-  const std::vector<int> object_ids = tracker_.assign(candidates, ctx.T_curr_prev, ids);
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    out.objects[k].id = object_ids[k];
-    for (int i : members[kept[k]]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
+    found.members.push_back(std::move(members[r]));
   }
   if (print_timing_) {
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const auto end = std::chrono::steady_clock::now();
+    const double parts[6] = {ms(start, end),           ms(start, t_walls),    ms(t_walls, t_histogram),
+                             ms(t_histogram, t_merge), ms(t_merge, t_refine), ms(t_refine, end)};
+    std::copy(std::begin(parts), std::end(parts), std::begin(found.find_ms));
+    found.raw_regions = raw_regions;
+  }
+  return found;
+}
+
+ObstacleResult ObstacleSegmenter::assign_ids(ObstacleCandidates found, IdAllocator& ids) {
+  const auto start = std::chrono::steady_clock::now();
+  ObstacleResult out = std::move(found.result);
+  const std::vector<int> object_ids = tracker_.assign(found.candidates, found.T_curr_prev, ids);
+  for (std::size_t k = 0; k < found.members.size(); ++k) {
+    out.objects[k].id = object_ids[k];
+    for (int i : found.members[k]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
+  }
+  if (print_timing_) {
+    const double ids_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double* t = found.find_ms;
     std::fprintf(stderr,
                  "obstacles: %.3f ms (walls %.3f, histogram %.3f, merge %.3f, superpixels %.3f, objects "
-                 "%.3f), %zu points, "
-                 "%d regions, %zu objects\n",
-                 ms(start, end), ms(start, t_walls), ms(t_walls, t_histogram), ms(t_histogram, t_merge),
-                 ms(t_merge, t_refine), ms(t_refine, end), n, raw_regions, out.objects.size());
+                 "%.3f, ids %.3f), %zu points, %d regions, %zu objects\n",
+                 t[0] + ids_ms, t[1], t[2], t[3], t[4], t[5], ids_ms, found.points, found.raw_regions,
+                 out.objects.size());
   }
   return out;
 }

@@ -22,10 +22,31 @@ struct ObstacleResult {
   std::vector<int> point_object;            ///< per point of ctx.points: object id, 0 none
 };
 
+/// \brief A frame's obstacles before their identifiers: what ObstacleSegmenter::find leaves for
+/// ObstacleSegmenter::assign_ids.
+struct ObstacleCandidates {
+  ObstacleResult result;                   ///< the objects, id 0; point_object all 0
+  std::vector<TrackCandidate> candidates;  ///< one an object, for the tracker
+  std::vector<std::vector<int>> members;   ///< each object's points (indices into ctx.points)
+  Eigen::Isometry3d T_curr_prev = Eigen::Isometry3d::Identity();  ///< the frame's motion
+  // For SOV_OBSTACLES_TIMING's line, printed by assign_ids: find's time and its parts' (walls,
+  // histogram, merge, superpixels, objects), the frame's points and its regions before the merge.
+  double find_ms[6] = {0, 0, 0, 0, 0, 0};
+  std::size_t points = 0;
+  int raw_regions = 0;
+};
+
 class ObstacleSegmenter {
  public:
   ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi);
+  /// find() then assign_ids().
   ObstacleResult process(const FrameContext& ctx, IdAllocator& ids);
+  /// The frame's obstacles without their identifiers (the most of the work): draws no id, so it
+  /// may run beside another segmenter that draws ids first (the negatives, segmentation_stage.cpp).
+  ObstacleCandidates find(const FrameContext& ctx);
+  /// The identifiers of find()'s objects (kept across frames by the tracker, new ones from `ids`)
+  /// and their points' ids. Every frame's find() is followed by its assign_ids(), in order.
+  ObstacleResult assign_ids(ObstacleCandidates found, IdAllocator& ids);
 
  private:
   ObstacleConfig config_;

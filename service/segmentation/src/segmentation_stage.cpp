@@ -162,9 +162,11 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.previous_labels = &m.previous_labels;
 
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
-  // Side by side: the negatives then the obstacles (serial both; the negatives draw their ids
-  // first, as they always have), and the ground's painting then the free space, which reads the
-  // negatives' result: it finds them done (once_flag: or runs them itself, when it comes first).
+  // Side by side: the obstacles (serial, the longest pass), and the ground's painting then the
+  // free space, which reads the negatives' result. The negatives (serial) run on the lane that
+  // needs them first (once_flag; the other finds them done, or waits for them): mostly the
+  // painting's lane, done with its share well before the obstacles. They draw their ids first, as
+  // they always have: the obstacles draw theirs (assign_ids) only after them.
   // The rest reads the context only and writes outputs of its own.
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
   NegativeResult neg;
@@ -177,8 +179,9 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   cv::Mat loose_ground;
   side_by_side(
       [&] {
+        ObstacleCandidates found = m.obstacles.find(ctx);
         find_negatives();
-        obs = m.obstacles.process(ctx, m.ids);
+        obs = m.obstacles.assign_ids(std::move(found), m.ids);
       },
       [&] {
         paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
