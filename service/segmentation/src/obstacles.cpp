@@ -16,15 +16,22 @@
 namespace sov::segmentation {
 namespace {
 
+/// ctx.previous_labels when it holds an image, else nullptr: tested once a frame, not a point (the
+/// test is a call into OpenCV).
+const cv::Mat* previous_image(const FrameContext& ctx) {
+  return ctx.previous_labels != nullptr && !ctx.previous_labels->empty() ? ctx.previous_labels : nullptr;
+}
+
 /// Whether a point was in the previous frame's label image (it existed and was in view): only
-/// those can carry a previous label.
+/// those can carry a previous label. `previous`: previous_image(ctx).
 bool in_previous_image(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
-  return previous != nullptr && !previous->empty() && p.pixel_prev.x >= 0 && p.pixel_prev.y >= 0 &&
+  return previous != nullptr && p.pixel_prev.x >= 0 && p.pixel_prev.y >= 0 &&
          static_cast<int>(p.pixel_prev.x + 0.5f) < previous->cols &&
          static_cast<int>(p.pixel_prev.y + 0.5f) < previous->rows;
 }
 
-/// The previous object label a point carried (its label at pixel_prev), 0 none.
+/// The previous object label a point carried (its label at pixel_prev), 0 none. `previous`:
+/// previous_image(ctx).
 int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
   if (!in_previous_image(previous, p)) return 0;
   const int u = static_cast<int>(p.pixel_prev.x + 0.5f), v = static_cast<int>(p.pixel_prev.y + 0.5f);
@@ -35,8 +42,9 @@ int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) 
 /// The dominant previous label of a region's points and its count.
 std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::vector<int>& members) {
   std::vector<std::pair<int, int>> votes;  // (label, count): a region has few
+  const cv::Mat* previous = previous_image(ctx);
   for (int i : members) {
-    const int label = previous_label(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+    const int label = previous_label(previous, (*ctx.points)[static_cast<std::size_t>(i)]);
     if (label == 0) continue;
     auto it = std::find_if(votes.begin(), votes.end(), [&](const auto& v) { return v.first == label; });
     if (it == votes.end()) {
@@ -133,10 +141,15 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   const auto& pts = *ctx.points;
   const auto sp_count = static_cast<std::size_t>(ctx.superpixel_count);
   const auto r_count = static_cast<std::size_t>(region_count);
+  // Each point's superpixel, looked up once (the three passes below read it; SuperpixelLookup:
+  // no division a point).
+  const SuperpixelLookup superpixel(ctx);
+  std::vector<int> point_sp(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) point_sp[i] = superpixel.of(pts[i].pixel);
   std::vector<int> counts(sp_count * r_count, 0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (point_region[i] < 0) continue;
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     ++counts[sp * r_count + static_cast<std::size_t>(point_region[i])];
   }
   std::vector<int> dominant(sp_count, -1);
@@ -152,7 +165,7 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   // The depth of the dominant region's points on each superpixel (their mean).
   std::vector<double> depth(sp_count, 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     if (point_region[i] >= 0 && point_region[i] == dominant[sp]) depth[sp] += pts[i].p_cam.z();
   }
   for (std::size_t sp = 0; sp < sp_count; ++sp) {
@@ -160,7 +173,7 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     const int d = dominant[sp];
     if (d < 0) continue;
     // A superpixel straddling a depth edge (a sign's lower edge over the wall behind) gives its id
@@ -275,8 +288,9 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);
+    const cv::Mat* previous = previous_image(ctx);
     c.carried = static_cast<int>(std::count_if(members[r].begin(), members[r].end(), [&](int i) {
-      return in_previous_image(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+      return in_previous_image(previous, (*ctx.points)[static_cast<std::size_t>(i)]);
     }));
     c.box = box_of(o);
     c.wall = o.object_class == scene::ObjectClass::kWall;
