@@ -53,6 +53,10 @@ class Scene {
   std::optional<scene::FreeSpace> free_space(const NegativeResult& negatives = {},
                                              const FreeSpaceConfig& config = {},
                                              BlockerMemory* memory = nullptr) {
+    return find_free_space(context(), negatives, config, SceneVolume{}, memory);
+  }
+  /// The frame's context (its points, their heights, the step walked since the last one).
+  FrameContext context() {
     FrameContext ctx;
     ctx.geometry = {kF, 640, 360, 0.15, {1280, 720}};
     ctx.points = &points_;
@@ -63,7 +67,7 @@ class Scene {
     // X_curr = X_prev - step along the heading, in camera axes.
     ctx.T_curr_prev.translation() = -step_ * Eigen::Vector3d(x_.x(), y_.x(), z_.x());
     step_ = 0;
-    return find_free_space(ctx, negatives, config, SceneVolume{}, memory);
+    return ctx;
   }
   Eigen::Vector3f to_camera(double f, double l, double u) const {
     const Eigen::Vector3d W(f - walked_, l, u - kHeight);
@@ -320,6 +324,35 @@ TEST(FreeSpace, StandingOverAHoleHasNoFreeDirection) {
   NegativeResult neg = hole_at(s, -0.3, 0.4, -0.4, 0.4);
   neg.under_foot = true;
   EXPECT_FALSE(s.free_space(neg));
+}
+
+TEST(FreeSpace, TheBlockersBeforeTheNegativesThenTheRestIsTheOneCall) {
+  // segmentation_stage.cpp finds the blockers (and updates the memory) before the negatives are
+  // known: the same answer frame by frame, with a box seen then remembered, a hole, and standing
+  // over the hole at the end.
+  Scene s;
+  BlockerMemory one_memory, split_memory;
+  NegativeResult neg = hole_at(s, 3.0, 3.4, 0.2, 0.6);
+  for (int frame = 0; frame < 4; ++frame) {
+    s.clear();
+    if (frame == 0) s.box(2.4, -0.3, 0.3, 0.6);  // then below the view: remembered
+    neg.under_foot = frame == 3;
+    const FrameContext ctx = s.context();
+    const auto one = find_free_space(ctx, neg, {}, SceneVolume{}, &one_memory);
+    const FreeSpaceBlockers blockers = free_space_blockers(ctx, {}, SceneVolume{}, &split_memory);
+    const auto split = find_free_space(blockers, neg, {}, SceneVolume{});
+    ASSERT_EQ(one.has_value(), frame < 3) << "frame " << frame;
+    ASSERT_EQ(split.has_value(), one.has_value()) << "frame " << frame;
+    if (frame == 1) {
+      EXPECT_NE(one->azimuth_deg, 0);  // the remembered box turns it
+    }
+    if (one) {
+      EXPECT_EQ(split->azimuth_deg, one->azimuth_deg) << "frame " << frame;
+      EXPECT_EQ(split->depth_m, one->depth_m) << "frame " << frame;
+      EXPECT_EQ(split->width_m, one->width_m) << "frame " << frame;
+    }
+    s.walk(0.6);
+  }
 }
 
 TEST(FreeSpace, ObstacleJustShortOfFullDepthIsWithinTheTolerance) {

@@ -168,12 +168,13 @@ void BlockerMemory::update(const FrameContext& ctx, const FreeSpaceConfig& confi
   std::swap(memory_, kept_);
 }
 
-std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
-                                                const FreeSpaceConfig& config, const SceneVolume& voi,
-                                                BlockerMemory* memory) {
-  if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return std::nullopt;
+FreeSpaceBlockers free_space_blockers(const FrameContext& ctx, const FreeSpaceConfig& config,
+                                      const SceneVolume& voi, BlockerMemory* memory) {
+  FreeSpaceBlockers out;
+  if (!(config.azimuth_step_deg > 0) || !(config.min_width_m > 0)) return out;
+  out.valid = true;
   // Without a plane the camera frame stands in for the heading frame (level, 1.6 m up).
-  const GroundModel ground = ctx.ground.value_or(GroundModel{});
+  out.ground = ctx.ground.value_or(GroundModel{});
   std::vector<Eigen::Vector3f> points;
   std::vector<float> weight;
   std::vector<std::uint8_t> remember;
@@ -198,8 +199,23 @@ std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const N
     }
   }
   if (memory != nullptr) memory->update(ctx, config, points, weight, remember);
+  out.blockers = polar_blockers(points, weight, {}, out.ground, config, voi);
+  return out;
+}
+
+std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi,
+                                                BlockerMemory* memory) {
+  return find_free_space(free_space_blockers(ctx, config, voi, memory), negatives, config, voi);
+}
+
+std::optional<scene::FreeSpace> find_free_space(const FreeSpaceBlockers& obstacles,
+                                                const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi) {
+  if (!obstacles.valid) return std::nullopt;
   if (negatives.under_foot) return std::nullopt;  // standing over a hole: no way is free
-  const std::vector<PolarBlocker> blockers = polar_blockers(points, weight, {}, ground, config, voi);
+  const GroundModel& ground = obstacles.ground;
+  const std::vector<PolarBlocker>& blockers = obstacles.blockers;
   std::vector<Eigen::Vector3f> hole_points = negatives.blockers;
   hole_points.insert(hole_points.end(), negatives.tentative_blockers.begin(),
                      negatives.tentative_blockers.end());

@@ -76,8 +76,25 @@ class BlockerMemory {
   std::vector<Remembered> kept_;  ///< the next memory while it is built (its room kept)
 };
 
-/// The best free direction of the frame; `memory` (may be null) carries obstacle points out of
-/// view from frame to frame.
+/// What find_free_space needs of the frame's obstacle points: the first part of its work (the
+/// most of it), which reads no negative obstacles (segmentation_stage.cpp runs it before them).
+struct FreeSpaceBlockers {
+  bool valid = false;  ///< false: the config has no azimuth step or no width (no free space)
+  GroundModel ground;  ///< the frame's plane, or a level one 1.6 m under the camera without one
+  std::vector<PolarBlocker> blockers;  ///< of the obstacle points and the remembered ones
+};
+
+/// The frame's blockers; `memory` (may be null) carries obstacle points out of view from frame to
+/// frame, and is updated.
+FreeSpaceBlockers free_space_blockers(const FrameContext& ctx, const FreeSpaceConfig& config,
+                                      const SceneVolume& voi, BlockerMemory* memory = nullptr);
+
+/// The best free direction of the frame, from its blockers and its negative obstacles.
+std::optional<scene::FreeSpace> find_free_space(const FreeSpaceBlockers& obstacles,
+                                                const NegativeResult& negatives,
+                                                const FreeSpaceConfig& config, const SceneVolume& voi);
+
+/// free_space_blockers then find_free_space.
 std::optional<scene::FreeSpace> find_free_space(const FrameContext& ctx, const NegativeResult& negatives,
                                                 const FreeSpaceConfig& config, const SceneVolume& voi,
                                                 BlockerMemory* memory = nullptr);

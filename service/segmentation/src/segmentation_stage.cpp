@@ -162,11 +162,12 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     ctx.previous_labels = &m.previous_labels;
 
   const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
-  // Side by side: the obstacles (serial, the longest pass), and the ground's painting then the
-  // free space, which reads the negatives' result. The negatives (serial) run on the lane that
-  // needs them first (once_flag; the other finds them done, or waits for them): mostly the
-  // painting's lane, done with its share well before the obstacles. They draw their ids first, as
-  // they always have: the obstacles draw theirs (assign_ids) only after them.
+  // Side by side: the obstacles (serial), and the ground's painting then the free space, whose
+  // last part reads the negatives' result. The negatives (serial) run on the lane that needs them
+  // first (once_flag; the other finds them done, or waits for them): after the obstacles' find or
+  // after the painting and the free space's blockers, whichever ends first (where the obstacles
+  // are the most of the work, the painting's lane; where the free space is, the obstacles'). They
+  // draw their ids first, as they always have: the obstacles draw theirs (assign_ids) after them.
   // The rest reads the context only and writes outputs of its own.
   // The label image: ground, then the negative obstacles over it, then the obstacles' points.
   NegativeResult neg;
@@ -185,8 +186,10 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
       },
       [&] {
         paint_ground(ctx, ground_sp, m.config.ground, out.labels, loose_ground);
+        const FreeSpaceBlockers blockers =
+            free_space_blockers(ctx, m.config.free_space, m.config.voi, &m.blocker_memory);
         find_negatives();
-        out.free_space = find_free_space(ctx, neg, m.config.free_space, m.config.voi, &m.blocker_memory);
+        out.free_space = find_free_space(blockers, neg, m.config.free_space, m.config.voi);
       });
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
