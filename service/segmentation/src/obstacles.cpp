@@ -16,15 +16,22 @@
 namespace sov::segmentation {
 namespace {
 
+/// ctx.previous_labels when it holds an image, else nullptr: tested once a frame, not a point (the
+/// test is a call into OpenCV).
+const cv::Mat* previous_image(const FrameContext& ctx) {
+  return ctx.previous_labels != nullptr && !ctx.previous_labels->empty() ? ctx.previous_labels : nullptr;
+}
+
 /// Whether a point was in the previous frame's label image (it existed and was in view): only
-/// those can carry a previous label.
+/// those can carry a previous label. `previous`: previous_image(ctx).
 bool in_previous_image(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
-  return previous != nullptr && !previous->empty() && p.pixel_prev.x >= 0 && p.pixel_prev.y >= 0 &&
+  return previous != nullptr && p.pixel_prev.x >= 0 && p.pixel_prev.y >= 0 &&
          static_cast<int>(p.pixel_prev.x + 0.5f) < previous->cols &&
          static_cast<int>(p.pixel_prev.y + 0.5f) < previous->rows;
 }
 
-/// The previous object label a point carried (its label at pixel_prev), 0 none.
+/// The previous object label a point carried (its label at pixel_prev), 0 none. `previous`:
+/// previous_image(ctx).
 int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) {
   if (!in_previous_image(previous, p)) return 0;
   const int u = static_cast<int>(p.pixel_prev.x + 0.5f), v = static_cast<int>(p.pixel_prev.y + 0.5f);
@@ -35,8 +42,9 @@ int previous_label(const cv::Mat* previous, const fusion::SegmentationPoint& p) 
 /// The dominant previous label of a region's points and its count.
 std::pair<int, int> dominant_previous_label(const FrameContext& ctx, const std::vector<int>& members) {
   std::vector<std::pair<int, int>> votes;  // (label, count): a region has few
+  const cv::Mat* previous = previous_image(ctx);
   for (int i : members) {
-    const int label = previous_label(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+    const int label = previous_label(previous, (*ctx.points)[static_cast<std::size_t>(i)]);
     if (label == 0) continue;
     auto it = std::find_if(votes.begin(), votes.end(), [&](const auto& v) { return v.first == label; });
     if (it == votes.end()) {
@@ -133,10 +141,15 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   const auto& pts = *ctx.points;
   const auto sp_count = static_cast<std::size_t>(ctx.superpixel_count);
   const auto r_count = static_cast<std::size_t>(region_count);
+  // Each point's superpixel, looked up once (the three passes below read it; SuperpixelLookup:
+  // no division a point).
+  const SuperpixelLookup superpixel(ctx);
+  std::vector<int> point_sp(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) point_sp[i] = superpixel.of(pts[i].pixel);
   std::vector<int> counts(sp_count * r_count, 0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (point_region[i] < 0) continue;
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     ++counts[sp * r_count + static_cast<std::size_t>(point_region[i])];
   }
   std::vector<int> dominant(sp_count, -1);
@@ -152,7 +165,7 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   // The depth of the dominant region's points on each superpixel (their mean).
   std::vector<double> depth(sp_count, 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     if (point_region[i] >= 0 && point_region[i] == dominant[sp]) depth[sp] += pts[i].p_cam.z();
   }
   for (std::size_t sp = 0; sp < sp_count; ++sp) {
@@ -160,7 +173,7 @@ void refine_over_superpixels(const FrameContext& ctx, const std::vector<std::uin
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
-    const auto sp = static_cast<std::size_t>(ctx.superpixel_of(pts[i].pixel));
+    const auto sp = static_cast<std::size_t>(point_sp[i]);
     const int d = dominant[sp];
     if (d < 0) continue;
     // A superpixel straddling a depth edge (a sign's lower edge over the wall behind) gives its id
@@ -199,14 +212,20 @@ void drop_sparse_hanging_regions(const FrameContext& ctx, const ObstacleConfig& 
 }
 
 ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& ids) {
+  return assign_ids(find(ctx), ids);
+}
+
+ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   const auto start = std::chrono::steady_clock::now();
-  ObstacleResult out;
+  ObstacleCandidates found;
+  found.T_curr_prev = ctx.T_curr_prev;
+  ObstacleResult& out = found.result;
   const std::size_t n = ctx.points ? ctx.points->size() : 0;
+  found.points = n;
   out.point_object.assign(n, 0);
   if (n == 0 || !(ctx.geometry.f_px > 0) || !(ctx.geometry.baseline_m > 0)) {
-    (void)tracker_.assign({}, ctx.T_curr_prev, ids);
-    previous_walls_.clear();
-    return out;
+    previous_walls_.clear();  // (assign_ids then tells the tracker of a frame without candidates)
+    return found;
   }
   const std::vector<std::uint8_t> selected = select_obstacle_points(ctx, config_, voi_);
   // Walls first; the rest through the U-disparity; the walls' points as regions of their own.
@@ -239,8 +258,7 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
       members[static_cast<std::size_t>(regions.point_region[i])].push_back(static_cast<int>(i));
     }
   }
-  std::vector<TrackCandidate> candidates;
-  std::vector<std::size_t> kept;
+  std::vector<TrackCandidate>& candidates = found.candidates;
   const std::vector<int> past = points_past_far_bound(ctx, config_, voi_);
   for (std::size_t r = 0; r < members.size(); ++r) {
     // Merged hanging regions bring their halos along: the object is the rows they fill.
@@ -270,29 +288,44 @@ ObstacleResult ObstacleSegmenter::process(const FrameContext& ctx, IdAllocator& 
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
     std::tie(c.previous_id, c.previous_votes) = dominant_previous_label(ctx, members[r]);
+    const cv::Mat* previous = previous_image(ctx);
     c.carried = static_cast<int>(std::count_if(members[r].begin(), members[r].end(), [&](int i) {
-      return in_previous_image(ctx.previous_labels, (*ctx.points)[static_cast<std::size_t>(i)]);
+      return in_previous_image(previous, (*ctx.points)[static_cast<std::size_t>(i)]);
     }));
     c.box = box_of(o);
     c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);
     out.objects.push_back(o);
-    kept.push_back(r);
-  }
-  const std::vector<int> object_ids = tracker_.assign(candidates, ctx.T_curr_prev, ids);
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    out.objects[k].id = object_ids[k];
-    for (int i : members[kept[k]]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
+    found.members.push_back(std::move(members[r]));
   }
   if (print_timing_) {
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const auto end = std::chrono::steady_clock::now();
+    const double parts[6] = {ms(start, end),           ms(start, t_walls),    ms(t_walls, t_histogram),
+                             ms(t_histogram, t_merge), ms(t_merge, t_refine), ms(t_refine, end)};
+    std::copy(std::begin(parts), std::end(parts), std::begin(found.find_ms));
+    found.raw_regions = raw_regions;
+  }
+  return found;
+}
+
+ObstacleResult ObstacleSegmenter::assign_ids(ObstacleCandidates found, IdAllocator& ids) {
+  const auto start = std::chrono::steady_clock::now();
+  ObstacleResult out = std::move(found.result);
+  const std::vector<int> object_ids = tracker_.assign(found.candidates, found.T_curr_prev, ids);
+  for (std::size_t k = 0; k < found.members.size(); ++k) {
+    out.objects[k].id = object_ids[k];
+    for (int i : found.members[k]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
+  }
+  if (print_timing_) {
+    const double ids_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double* t = found.find_ms;
     std::fprintf(stderr,
                  "obstacles: %.3f ms (walls %.3f, histogram %.3f, merge %.3f, superpixels %.3f, objects "
-                 "%.3f), %zu points, "
-                 "%d regions, %zu objects\n",
-                 ms(start, end), ms(start, t_walls), ms(t_walls, t_histogram), ms(t_histogram, t_merge),
-                 ms(t_merge, t_refine), ms(t_refine, end), n, raw_regions, out.objects.size());
+                 "%.3f, ids %.3f), %zu points, %d regions, %zu objects\n",
+                 t[0] + ids_ms, t[1], t[2], t[3], t[4], t[5], ids_ms, found.points, found.raw_regions,
+                 out.objects.size());
   }
   return out;
 }
