@@ -169,7 +169,6 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   // are the most of the work, the painting's lane; where the free space is, the obstacles'). They
   // draw their ids first, as they always have: the obstacles draw theirs (assign_ids) after them.
   // The rest reads the context only and writes outputs of its own.
-  // The label image: ground, then the negative obstacles over it, then the obstacles' points.
   NegativeResult neg;
   std::once_flag negatives_found;
   const auto find_negatives = [&] {
@@ -191,6 +190,8 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
         find_negatives();
         out.free_space = find_free_space(blockers, neg, m.config.free_space, m.config.voi);
       });
+  // The label image: ground (painted in the lanes), then the negative obstacles over it, then the
+  // obstacles' points.
   for (const auto& [px, id] : neg.pixels) {
     if (px.x >= 0 && px.y >= 0 && px.x < out.labels.cols && px.y < out.labels.rows) {
       out.labels.at<std::uint16_t>(px.y, px.x) = static_cast<std::uint16_t>(id);
