@@ -142,6 +142,31 @@ TEST(GroundPlane, TheSamePlaneOnOneThreadAndOnSeveral) {
   }
 }
 
+TEST(GroundPlane, TheSamePlaneWithTheBuffersOfAnotherFit) {
+  // GroundTracker keeps the fit's buffers from frame to frame: a fit after one of another map (a
+  // wider search, another plane, more samples) gives the plane and inliers of a fit with its own.
+  const auto g = geometry();
+  const Eigen::Vector3d up = up_of(12 * kPi / 180, 3 * kPi / 180);
+  const cv::Mat d = plane_disparity(g, up, 1.6, cv::Rect(300, 300, 500, 250), 2.8);
+  const cv::Mat other = plane_disparity(g, up_of(-5 * kPi / 180, 0), 1.3);
+  for (bool narrow : {true, false}) {
+    const Eigen::Vector3d prior = narrow ? up : -Eigen::Vector3d::UnitY();
+    int fresh_inliers = 0, kept_inliers = 0, other_inliers = 0;
+    const auto fresh = fit_ground_plane(d, g, prior, narrow, GroundConfig{}, &fresh_inliers);
+    GroundFitBuffers buffers;
+    ASSERT_TRUE(fit_ground_plane(other, g, -Eigen::Vector3d::UnitY(), false, GroundConfig{}, &other_inliers,
+                                 &buffers));
+    ASSERT_GT(other_inliers, 10000);
+    const auto kept = fit_ground_plane(d, g, prior, narrow, GroundConfig{}, &kept_inliers, &buffers);
+    ASSERT_TRUE(fresh.has_value()) << narrow;
+    ASSERT_TRUE(kept.has_value()) << narrow;
+    EXPECT_GT(fresh_inliers, 10000) << narrow;
+    EXPECT_EQ(kept_inliers, fresh_inliers) << narrow;
+    EXPECT_EQ(kept->d, fresh->d) << narrow;
+    EXPECT_EQ(kept->up, fresh->up) << narrow;
+  }
+}
+
 TEST(GroundTracker, KeepsThePredictionWhenAMeasurementJumpsAndFollowsTheMotion) {
   const auto g = geometry();
   const Eigen::Vector3d up = up_of(12 * kPi / 180, 0);

@@ -1,5 +1,6 @@
 // The segmentation's parallel passes (parallel_chunks.h) and the lookups that replaced per-pixel
-// divisions give the results of the plain serial loops: on one thread and on several alike.
+// divisions give the results of the plain serial loops: on one thread and on several alike. The
+// buffers the stage keeps from frame to frame change nothing of a frame's result.
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -13,6 +14,7 @@
 #include "object_feet.h"
 #include "parallel_chunks.h"
 #include "sov/scene/labels.h"
+#include "sov/segmentation/segmentation_stage.h"
 #include "synthetic_scene.h"
 
 namespace sov::segmentation {
@@ -151,15 +153,16 @@ TEST(PaintPoint, TheBlockInsideAndAtTheEdgesIsThePixelAndTheOnesLeftAndAbove) {
 }
 
 /// A frame of the synthetic camera: a level ground 1.6 m under the camera seen in the lower half, a box's
-/// face at 4 m, a grid of superpixels (scale 8, 16 x 16 px each) and points on every 2x2 block.
+/// face at 4 m (columns box_u0 ... + 200), a grid of superpixels (scale 8, 16 x 16 px each) and points
+/// on every 2x2 block.
 struct Frame {
-  Frame() {
+  explicit Frame(int box_u0 = 500) {
     geometry = testing::SyntheticScene().context().geometry;  // 1280 x 720, f 700 px, baseline 0.15 m
     const double fb = geometry.f_px * geometry.baseline_m;
     disparity = cv::Mat::zeros(geometry.size, CV_32FC1);
     for (int v = 0; v < 720; ++v) {
       for (int u = 0; u < 1280; ++u) {
-        const bool box = u >= 500 && u < 700 && v >= 250 && v < 640;  // standing on the ground
+        const bool box = u >= box_u0 && u < box_u0 + 200 && v >= 250 && v < 640;  // standing on the ground
         // The ground's disparity with a ripple of +-0.4 px (some of it leaves the label band).
         const double ground = v > 370 ? (v + 0.5 - 360) / 1.6 * 0.15 + 0.4 * std::sin(0.05 * u + 0.3 * v) : 0;
         disparity.at<float>(v, u) = static_cast<float>(box ? fb / 4.0 : ground);
@@ -192,7 +195,9 @@ struct Frame {
     double foot = 0;
   };
 
-  Result run() const {
+  /// The passes, with the buffers they keep from frame to frame when given (else their own).
+  Result run(GroundLabelBuffers* label_buffers = nullptr, ObstacleFeetBuffers* feet_buffers = nullptr,
+             cv::Mat* kept_loose = nullptr) const {
     FrameContext ctx;
     ctx.geometry = geometry;
     ctx.disparity = &disparity;
@@ -206,10 +211,11 @@ struct Frame {
     ctx.superpixel_count = 45 * 80;
     ctx.previous_labels = &previous;
     Result r;
-    r.ground_superpixels = label_ground_points(ctx, GroundConfig{}, SceneVolume{});
+    r.ground_superpixels = label_ground_points(ctx, GroundConfig{}, SceneVolume{}, label_buffers);
     r.is_ground = ctx.is_ground, r.in_voi = ctx.in_voi, r.height = ctx.height;
     r.labels = cv::Mat::zeros(geometry.size, CV_16UC1);
-    cv::Mat loose;
+    cv::Mat own_loose;
+    cv::Mat& loose = kept_loose != nullptr ? *kept_loose : own_loose;
     paint_ground(ctx, r.ground_superpixels, GroundConfig{}, r.labels, loose);
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (ctx.is_ground[i] == 0 && ctx.height[i] > 0.15f)
@@ -218,7 +224,7 @@ struct Frame {
     std::vector<scene::SceneObject> objects(1);
     objects[0].id = 3;
     objects[0].bbox[3] = 400;
-    extend_obstacle_feet(r.labels, disparity, geometry, ctx.ground, GroundConfig{}, objects);
+    extend_obstacle_feet(r.labels, disparity, geometry, ctx.ground, GroundConfig{}, objects, feet_buffers);
     drop_loose_ground(r.labels, loose);
     r.foot = objects[0].bbox[3];
     return r;
@@ -228,6 +234,16 @@ struct Frame {
   cv::Mat disparity, superpixels, previous;
   std::vector<fusion::SegmentationPoint> points;
 };
+
+/// Every output of the passes the same in `a` and `b`.
+void expect_same(const Frame::Result& a, const Frame::Result& b) {
+  EXPECT_EQ(a.ground_superpixels, b.ground_superpixels);
+  EXPECT_EQ(a.is_ground, b.is_ground);
+  EXPECT_EQ(a.in_voi, b.in_voi);
+  EXPECT_EQ(a.height, b.height);
+  EXPECT_EQ(cv::countNonZero(a.labels != b.labels), 0);
+  EXPECT_EQ(a.foot, b.foot);
+}
 
 TEST(ParallelPasses, GroundLabelsAndFeetAreTheSameOnOneThreadAndOnSeveral) {
   const Frame frame;
@@ -246,12 +262,66 @@ TEST(ParallelPasses, GroundLabelsAndFeetAreTheSameOnOneThreadAndOnSeveral) {
   ASSERT_GT(cv::countNonZero(one.labels == 3), 10000);
   ASSERT_GT(cv::countNonZero(one.labels == scene::kLabelGround), 100000);
   ASSERT_GT(one.foot, 400);
-  EXPECT_EQ(one.ground_superpixels, several.ground_superpixels);
-  EXPECT_EQ(one.is_ground, several.is_ground);
-  EXPECT_EQ(one.in_voi, several.in_voi);
-  EXPECT_EQ(one.height, several.height);
-  EXPECT_EQ(cv::countNonZero(one.labels != several.labels), 0);
-  EXPECT_EQ(one.foot, several.foot);
+  expect_same(one, several);
+}
+
+TEST(KeptBuffers, GroundLabelsAndFeetAreTheSameWithTheBuffersOfAnotherFrame) {
+  // The buffers are first filled by a frame whose box stands elsewhere (other superpixel votes,
+  // loose pixels, columns with a foot), then reused for the frame: its result is the one with
+  // fresh buffers.
+  const Frame frame, other(200);
+  const Frame::Result fresh = frame.run();
+  GroundLabelBuffers label_buffers;
+  ObstacleFeetBuffers feet_buffers;
+  cv::Mat loose;
+  const Frame::Result before = other.run(&label_buffers, &feet_buffers, &loose);
+  ASSERT_GT(before.foot, 400);
+  ASSERT_GT(cv::countNonZero(before.labels != fresh.labels), 10000);  // the other frame differs
+  const Frame::Result kept = frame.run(&label_buffers, &feet_buffers, &loose);
+  expect_same(kept, fresh);
+  // The feet's label table is left all -1 (what the next call assumes).
+  ASSERT_EQ(feet_buffers.standing.size(), 65536U);
+  EXPECT_EQ(std::count(feet_buffers.standing.begin(), feet_buffers.standing.end(), -1), 65536);
+}
+
+TEST(KeptBuffers, TheStageGivesTheSameFramesWithItsBuffersTouchedAtConstructionAndKeepsHeldLabels) {
+  // Frames of the synthetic camera with the box moving, through a stage sized at construction
+  // and one that is not: the same objects and label images. A label image still held by its
+  // reader (the scene log's writer) is never reused for a later frame.
+  const Frame first;
+  std::vector<cv::Mat> disparities;
+  for (int k = 0; k < 6; ++k) disparities.push_back(Frame(300 + 40 * k).disparity);
+  SegmentationStage sized(SegmentationConfig{}, std::nullopt, 10.0, first.geometry.size);
+  SegmentationStage plain(SegmentationConfig{}, std::nullopt, 10.0);
+  std::vector<cv::Mat> held, held_copies;
+  for (std::size_t k = 0; k < disparities.size(); ++k) {
+    pipeline::DisparityFrame d;
+    d.t = static_cast<TimestampNs>(k) * 100000000;
+    d.index = static_cast<std::int64_t>(k);
+    d.disparity = disparities[k];
+    d.geometry = first.geometry;
+    SegmentationInput in;
+    in.disparity = &d;
+    auto a = sized.process(in);
+    auto b = plain.process(in);
+    ASSERT_TRUE(a.ok()) << k;
+    ASSERT_TRUE(b.ok()) << k;
+    ASSERT_GT(cv::countNonZero(a->labels == scene::kLabelGround), 100000) << k;
+    EXPECT_EQ(cv::countNonZero(a->labels != b->labels), 0) << k;
+    ASSERT_EQ(a->objects.size(), b->objects.size()) << k;
+    for (std::size_t i = 0; i < a->objects.size(); ++i) {
+      EXPECT_EQ(a->objects[i].id, b->objects[i].id) << k;
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(a->objects[i].bbox[c], b->objects[i].bbox[c]) << k;
+    }
+    EXPECT_EQ(a->points, b->points) << k;
+    EXPECT_EQ(a->ground_points, b->ground_points) << k;
+    if (k % 2 == 0) held.push_back(a->labels), held_copies.push_back(a->labels.clone());
+  }
+  ASSERT_EQ(held.size(), 3U);
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    EXPECT_EQ(cv::countNonZero(held[k] != held_copies[k]), 0) << k;
+    for (std::size_t j = 0; j < k; ++j) EXPECT_NE(held[k].data, held[j].data) << k << " " << j;
+  }
 }
 
 }  // namespace

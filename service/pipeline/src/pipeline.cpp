@@ -16,8 +16,8 @@ Pipeline::Pipeline(const recording::StereoCalibration& calib, const PipelineConf
       egomotion_(std::make_unique<egomotion::EgomotionStage>(config.egomotion, calib.T_imu_cam0,
                                                              config.egomotion_budget_ms)),
       fusion_(fusion::make_fusion_stages(config.fusion, config.dynamics_budget_ms, config.fusion_budget_ms)),
-      segmentation_(std::make_unique<segmentation::SegmentationStage>(config.segmentation, calib.T_imu_cam0,
-                                                                      config.segmentation_budget_ms)) {}
+      segmentation_(std::make_unique<segmentation::SegmentationStage>(
+          config.segmentation, calib.T_imu_cam0, config.segmentation_budget_ms, calib.image_size())) {}
 
 PipelineOutput Pipeline::process(const StereoFrame& frame) {
   PipelineOutput out;

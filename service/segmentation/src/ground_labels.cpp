@@ -18,7 +18,7 @@ constexpr int kMinRowsPerChunk = 16;
 }  // namespace
 
 std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundConfig& config,
-                                              const SceneVolume& voi) {
+                                              const SceneVolume& voi, GroundLabelBuffers* buffers) {
   const auto& pts = *ctx.points;
   const std::size_t n = pts.size();
   ctx.height.assign(n, 0.0f);
@@ -47,10 +47,16 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
   const Chunks row_chunks(have_disparity ? (ctx.disparity->rows - kStep / 2 + kStep - 1) / kStep : 0,
                           kMinRowsPerChunk);
   const auto hist_count = static_cast<std::size_t>(std::max(point_chunks.count, row_chunks.count));
-  std::vector<int> chunk_votes(hist_count * sp_count, 0), chunk_counts(hist_count * sp_count, 0);
+  GroundLabelBuffers local;
+  GroundLabelBuffers& buf = buffers != nullptr ? *buffers : local;
+  std::vector<int>& chunk_votes = buf.votes;
+  std::vector<int>& chunk_counts = buf.counts;
   // The confirmed points of each superpixel, and those of them under the plane by more than
   // lower_surface_m (GroundConfig: a lower surface).
-  std::vector<int> chunk_samples(hist_count * sp_count, 0), chunk_below(hist_count * sp_count, 0);
+  std::vector<int>& chunk_samples = buf.samples;
+  std::vector<int>& chunk_below = buf.below;
+  for (std::vector<int>* h : {&chunk_votes, &chunk_counts, &chunk_samples, &chunk_below})
+    h->assign(hist_count * sp_count, 0);
   const cv::Mat* prev = ctx.previous_labels;
   const bool have_prev = prev != nullptr && !prev->empty();
   parallel_chunks(point_chunks, [&](int c, int begin, int end) {
@@ -82,7 +88,8 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
     const pipeline::RectifiedGeometry& geo = ctx.geometry;
     const double fb = geo.f_px * geo.baseline_m, inv_f = 1.0 / geo.f_px;
     const int cols = ctx.disparity->cols;
-    std::vector<int> sp_column(static_cast<std::size_t>(std::max(0, cols)));
+    std::vector<int>& sp_column = buf.sp_column;
+    sp_column.resize(static_cast<std::size_t>(std::max(0, cols)));
     for (int u = 0; u < cols; ++u)
       sp_column[static_cast<std::size_t>(u)] = std::min(u / ctx.superpixel_scale, ctx.superpixels.cols - 1);
     parallel_chunks(row_chunks, [&](int c, int begin, int end) {
@@ -133,7 +140,8 @@ std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundCon
 
 void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,
                   const GroundConfig& config, cv::Mat& labels, cv::Mat& loose) {
-  loose = cv::Mat::zeros(labels.size(), CV_8UC1);
+  loose.create(labels.size(), CV_8UC1);  // keeps its memory at the same size
+  loose.setTo(0);
   if (!ctx.ground) return;
   const LabelBand band(config, ctx.ground->d, ctx.geometry);
   const auto& pts = *ctx.points;

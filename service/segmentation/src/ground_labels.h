@@ -19,11 +19,21 @@ enum SuperpixelVerdict : std::uint8_t {
   kSuperpixelLower = 2,   ///< a lower surface (GroundConfig::lower_surface_m): none of it is ground
 };
 
+/// \brief label_ground_points' per-superpixel histograms (one set a chunk, some 100 kB each at
+/// 1280x720), kept from frame to frame by the stage: their pages are then the last frame's, not
+/// new memory that page-faults at its first touch. Only their memory is kept: every frame rewrites
+/// them.
+struct GroundLabelBuffers {
+  std::vector<int> votes, counts, samples, below;
+  std::vector<int> sp_column;  ///< each image column's superpixel column
+};
+
 /// Fills ctx.height, ctx.is_ground and ctx.in_voi for ctx.points; returns each superpixel's
 /// SuperpixelVerdict (empty without superpixels or ground). A lower surface's points stay ground
-/// for the obstacles (they are no obstacle), but are not painted ground.
+/// for the obstacles (they are no obstacle), but are not painted ground. `buffers`: kept memory
+/// for the pass (none: its own).
 std::vector<std::uint8_t> label_ground_points(FrameContext& ctx, const GroundConfig& config,
-                                              const SceneVolume& voi);
+                                              const SceneVolume& voi, GroundLabelBuffers* buffers = nullptr);
 
 /// \brief The label image's ground band (GroundConfig::label_above_m ... label_below_px) of a
 /// frame: fixed margins widened by a disparity error's height error at the point's range.
@@ -48,6 +58,7 @@ class LabelBand {
 /// within grow_max_m of the plane.
 /// `loose` (CV_8U, input size) gets 1 on those of them outside the label band (in_label_band):
 /// the obstacles' feet walk over them (object_feet.h), then drop_loose_ground unlabels the rest.
+/// (`loose` keeps its memory when it already has labels' size.)
 void paint_ground(const FrameContext& ctx, const std::vector<std::uint8_t>& ground_superpixels,
                   const GroundConfig& config, cv::Mat& labels, cv::Mat& loose);
 

@@ -19,25 +19,12 @@ constexpr double kMaxQ = -0.02;  ///< ... and of the farthest (near the horizon 
 constexpr int kMinGridRowsPerChunk = 16;
 constexpr int kMinHeightsPerChunk = 4;  ///< of the vote's lines: a height's row of intercepts
 
-/// A grid pixel: its ray r = ((u - cx) / f, (v - cy) / f, 1), its disparity, its point
-/// X = r * fb / disparity and its histogram row q = n0 . r (computed once: every refinement pass
-/// reads X, the histogram's range and rows read q).
-struct Sample {
-  /// Left uninitialised: grid_samples writes every one it sizes (a zeroed vector of some 50k would
-  /// be 3.5 MB cleared a frame for nothing).
-  Sample() {}  // NOLINT(modernize-use-equals-default): = default would zero them in out(n)
-  Sample(const Eigen::Vector3d& r_, double disparity_, const Eigen::Vector3d& X_, double q_)
-      : r(r_), disparity(disparity_), X(X_), q(q_) {}
-  Eigen::Vector3d r;
-  double disparity;
-  Eigen::Vector3d X;
-  double q;
-};
+using Sample = GroundSample;
 
-/// The grid's pixels with a disparity, in row order. Chunks of grid rows in parallel: each counts
-/// its samples, then writes them at its offset (chunk_offsets).
-std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step,
-                                 double fb, const Eigen::Vector3d& n0) {
+/// The grid's pixels with a disparity, in row order, into `out`. Chunks of grid rows in parallel:
+/// each counts its samples, then writes them at its offset (chunk_offsets).
+void grid_samples(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g, int step, double fb,
+                  const Eigen::Vector3d& n0, std::vector<Sample>& out) {
   const double inv_f = 1.0 / g.f_px;
   const int first = step / 2;
   const Chunks chunks((disparity.rows - first + step - 1) / step, kMinGridRowsPerChunk);
@@ -49,7 +36,12 @@ std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::Recti
     }
     return n;
   });
-  std::vector<Sample> out(offset.back());
+  if (out.capacity() < offset.back()) {
+    // Grown with room to spare, without copying the old samples (all rewritten below).
+    out.clear();
+    out.reserve(offset.back() + offset.back() / 4);
+  }
+  out.resize(offset.back());
   parallel_chunks(chunks, [&](int chunk, int begin, int end) {
     std::size_t k = offset[static_cast<std::size_t>(chunk)];
     for (int v = first + begin * step; v < first + end * step; v += step) {
@@ -64,7 +56,6 @@ std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::Recti
       }
     }
   });
-  return out;
 }
 
 /// The vote over a grid of lines (camera heights hs, outer, by intercepts cs): updates the best
@@ -72,8 +63,8 @@ std::vector<Sample> grid_samples(const cv::Mat& disparity, const pipeline::Recti
 /// it would. The scores (integers: the same whichever thread counts them) in parallel.
 template <typename Score>
 void vote(const std::vector<double>& hs, const std::vector<double>& cs, double fb, const Score& score_of,
-          int& best_score, double& best_h, double& best_c) {
-  std::vector<int> scores(hs.size() * cs.size());
+          std::vector<int>& scores, int& best_score, double& best_h, double& best_c) {
+  scores.resize(hs.size() * cs.size());  // every one written below
   parallel_chunks(Chunks(static_cast<int>(hs.size()), kMinHeightsPerChunk), [&](int, int begin, int end) {
     for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
       for (std::size_t j = 0; j < cs.size(); ++j) scores[i * cs.size() + j] = score_of(-fb / hs[i], cs[j]);
@@ -131,14 +122,18 @@ void GroundModel::complete_frame() {
 
 std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
                                             const Eigen::Vector3d& up_prior, bool narrow,
-                                            const GroundConfig& config, int* inliers) {
+                                            const GroundConfig& config, int* inliers,
+                                            GroundFitBuffers* buffers) {
   if (inliers) *inliers = 0;
   if (disparity.empty() || disparity.type() != CV_32FC1 || !(g.f_px > 0) || !(g.baseline_m > 0)) {
     return std::nullopt;
   }
   const double fb = g.f_px * g.baseline_m;
   const Eigen::Vector3d n0 = up_prior.normalized();
-  const std::vector<Sample> samples = grid_samples(disparity, g, std::max(1, config.histogram_step), fb, n0);
+  GroundFitBuffers local;
+  GroundFitBuffers& buf = buffers != nullptr ? *buffers : local;
+  grid_samples(disparity, g, std::max(1, config.histogram_step), fb, n0, buf.samples);
+  const std::vector<Sample>& samples = buf.samples;
 
   // The V-disparity with gravity-aligned rows: row q = n0 . r (constant along the horizon's
   // direction), column = disparity. The ground is the line disparity = a * q + c, a = -fb / height,
@@ -152,14 +147,18 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   const int rows = static_cast<int>((q_hi - q_lo) / dq) + 1;
   const double bin = config.disparity_bin_px;
   const int cols = static_cast<int>(std::ceil(std::min(fb / 0.3, 4.0 * g.f_px) / bin)) + 1;
-  cv::Mat hist = cv::Mat::zeros(rows, cols, CV_32SC1);
-  std::vector<int> row_count(static_cast<std::size_t>(rows), 0);
+  // The buffers' memory, grown only: a frame's histogram is a view of the start of it.
+  buf.hist.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), 0);
+  cv::Mat hist(rows, cols, CV_32SC1, buf.hist.data());
+  std::vector<int>& row_count = buf.row_count;
+  row_count.assign(static_cast<std::size_t>(rows), 0);
   for (const Sample& s : samples) {
     if (s.q < kMinQ || s.q >= kMaxQ) continue;
     const int qi = static_cast<int>((s.q - q_lo) / dq), di = static_cast<int>(s.disparity / bin);
     if (qi >= 0 && qi < rows && di < cols) ++hist.at<int>(qi, di), ++row_count[static_cast<std::size_t>(qi)];
   }
-  std::vector<int> used_rows;
+  std::vector<int>& used_rows = buf.used_rows;
+  used_rows.clear();
   for (int qi = 0; qi < rows; ++qi) {
     if (row_count[static_cast<std::size_t>(qi)] > 0) used_rows.push_back(qi);
   }
@@ -181,17 +180,19 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
   const double c_step = narrow ? bin : 4 * bin;
   int best_score = 0;
   double best_h = 0, best_c = 0;
-  std::vector<double> hs, cs;
+  std::vector<double>& hs = buf.hs;
+  std::vector<double>& cs = buf.cs;
+  hs.clear(), cs.clear();
   for (double h = config.min_height_m; h <= config.max_height_m; h *= 1.0 + 4 * bin * h / fb) hs.push_back(h);
   for (double c = -c_max; c <= c_max + 1e-9; c += 2 * c_step) cs.push_back(c);
-  vote(hs, cs, fb, score_of, best_score, best_h, best_c);
+  vote(hs, cs, fb, score_of, buf.scores, best_score, best_h, best_c);
   if (best_score > 0) {
     const double h_lo = best_h / (1.0 + 4 * bin * best_h / fb), h_hi = best_h * (1.0 + 4 * bin * best_h / fb);
     const double c_lo = best_c - 2 * c_step, c_hi = best_c + 2 * c_step;
     hs.clear(), cs.clear();
     for (double h = h_lo; h <= h_hi; h *= 1.0 + bin * h / fb) hs.push_back(h);
     for (double c = c_lo; c <= c_hi + 1e-9; c += c_step) cs.push_back(c);
-    vote(hs, cs, fb, score_of, best_score, best_h, best_c);
+    vote(hs, cs, fb, score_of, buf.scores, best_score, best_h, best_c);
   }
   const double best_a = -fb / std::max(best_h, 1e-6);
   if (best_score <= 0) return std::nullopt;
@@ -213,6 +214,16 @@ std::optional<GroundModel> fit_ground_plane(const cv::Mat& disparity, const pipe
     return std::nullopt;
   }
   return plane;
+}
+
+void GroundTracker::touch_buffers(const cv::Size& size) {
+  const int step = std::max(1, config_.histogram_step), first = step / 2;
+  const auto grid = [&](int n) {
+    return static_cast<std::size_t>(std::max(0, (n - first + step - 1) / step));
+  };
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  buffers_.samples.assign(grid(size.width) * grid(size.height), GroundSample(zero, 0, zero, 0));
+  buffers_.samples.clear();
 }
 
 GroundEstimate GroundTracker::update(const cv::Mat& disparity, const pipeline::RectifiedGeometry& g,
@@ -237,7 +248,7 @@ GroundEstimate GroundTracker::update(const cv::Mat& disparity, const pipeline::R
     prior = predicted->up, narrow = true;
   }
   GroundEstimate out;
-  auto measured = fit_ground_plane(disparity, g, prior, narrow, config_, &out.inliers);
+  auto measured = fit_ground_plane(disparity, g, prior, narrow, config_, &out.inliers, &buffers_);
   if (measured && down_cam && angle_deg(measured->up, -*down_cam) > config_.max_gravity_angle_deg) {
     measured.reset();  // not level enough to be walked on: a ramp of 10 deg is steep
     out.rejected = true;

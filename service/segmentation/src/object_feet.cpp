@@ -16,21 +16,9 @@ constexpr int kMinColumnsPerStripe = 160;  // a stripe: at least this many colum
 constexpr int kMaxFaceRows = 32;           // the most of GroundConfig::feet_face_rows a column keeps
 constexpr int kFaceSpan = 8;               // columns either side for the face's orientation
 
-/// What a column carries down the rows (small: it is read at every pixel of a busy row).
-/// Its mode is apart, in an array of its own: the busy-row test reads every column's.
-enum Mode : std::uint16_t { kFree = 0, kFace = 1, kFoot = 2 };
-struct Column {
-  std::uint16_t id = 0;
-  float face_disp = 0;  ///< the face's disparity in kFoot
-  float contact_v = 0;  ///< ... and the row of its contact with the ground (pixel centre convention)
-  int start = 0, valid = 0, support = 0;
-};
-
-/// A foot found in a column: rows [v0, v1) of object `k`.
-struct Foot {
-  int u, v0, v1;
-  std::size_t k;
-};
+enum Mode : std::uint16_t { kFree = 0, kFace = 1, kFoot = 2 };  ///< a column's, in modes
+using Column = FeetColumn;
+using Foot = FootSpan;
 
 /// The median of the disparities of the last `rows` pixels labelled `id` (with a disparity) in
 /// column u at and above row v, looking at most kMaxFaceRows * 2 rows up; 0 with fewer than 3.
@@ -51,16 +39,28 @@ float face_disparity(const cv::Mat& labels, const cv::Mat& disparity, int u, int
 
 }  // namespace
 
+void touch_feet_buffers(ObstacleFeetBuffers& buffers, int width) {
+  const auto w = static_cast<std::size_t>(std::max(0, width));
+  buffers.standing.assign(65536, -1);
+  buffers.up_col.assign(w, 0.0f);
+  buffers.columns.assign(w, FeetColumn{});
+  buffers.modes.assign(w, kFree);
+}
+
 void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
                           const pipeline::RectifiedGeometry& geometry,
                           const std::optional<GroundModel>& ground, const GroundConfig& config,
-                          std::vector<scene::SceneObject>& objects) {
+                          std::vector<scene::SceneObject>& objects, ObstacleFeetBuffers* buffers) {
   if (labels.empty() || disparity.size() != labels.size() || disparity.type() != CV_32FC1 || !ground ||
       !(geometry.f_px > 0) || !(geometry.baseline_m > 0) || !(ground->d > 0)) {
     return;
   }
-  // Label -> index in objects for the standing obstacles, -1 for every other label.
-  std::vector<std::int32_t> standing(65536, -1);
+  ObstacleFeetBuffers local;
+  ObstacleFeetBuffers& buf = buffers != nullptr ? *buffers : local;
+  // Label -> index in objects for the standing obstacles, -1 for every other label. All -1
+  // between calls: the entries set here are reset on the way out.
+  std::vector<std::int32_t>& standing = buf.standing;
+  if (standing.size() != 65536) standing.assign(65536, -1);
   bool any = false;
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const int id = objects[k].id;
@@ -69,7 +69,12 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
       standing[static_cast<std::size_t>(id)] = static_cast<std::int32_t>(k), any = true;
     }
   }
-  if (!any) return;
+  const auto reset_standing = [&] {
+    for (const scene::SceneObject& o : objects) {
+      if (o.id > 0 && o.id <= scene::kMaxObjectLabel) standing[static_cast<std::size_t>(o.id)] = -1;
+    }
+  };
+  if (!any) return;  // (no entry set)
   const int face_rows = std::clamp(config.feet_face_rows, 1, kMaxFaceRows);
   // Where the face meets the ground in the column lies between two rows: the row of the point
   // straight under the face's lowest labelled point, exact for a face across the line of sight
@@ -101,20 +106,27 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
   };
 
   // up . r of pixel (u, v): a column's term plus a row's.
-  std::vector<float> up_col(static_cast<std::size_t>(w));
+  std::vector<float>& up_col = buf.up_col;
+  up_col.resize(static_cast<std::size_t>(w));
   for (int u = 0; u < w; ++u)
     up_col[static_cast<std::size_t>(u)] =
         static_cast<float>(g.up.x() * (u + 0.5 - geometry.cx) * inv_f + g.up.z());
 
   // Each column carries its state down the rows: stripes of columns run in parallel, each with
   // its own lowest row of every object, joined by the maximum.
-  std::vector<Column> columns(static_cast<std::size_t>(w));
-  std::vector<std::uint16_t> modes(static_cast<std::size_t>(w), kFree);
+  std::vector<Column>& columns = buf.columns;
+  columns.assign(static_cast<std::size_t>(w), Column{});
+  std::vector<std::uint16_t>& modes = buf.modes;
+  modes.assign(static_cast<std::size_t>(w), kFree);
   const Chunks stripes(w, kMinColumnsPerStripe);
-  std::vector<int> stripe_lowest(static_cast<std::size_t>(stripes.count) * objects.size(), -1);
+  std::vector<int>& stripe_lowest = buf.stripe_lowest;
+  stripe_lowest.assign(static_cast<std::size_t>(stripes.count) * objects.size(), -1);
+  if (buf.stripe_feet.size() < static_cast<std::size_t>(stripes.count))
+    buf.stripe_feet.resize(static_cast<std::size_t>(stripes.count));
   parallel_chunks(stripes, [&](int stripe, int u_begin, int u_end) {
     int* lowest = stripe_lowest.data() + static_cast<std::size_t>(stripe) * objects.size();
-    std::vector<Foot> feet;
+    std::vector<Foot>& feet = buf.stripe_feet[static_cast<std::size_t>(stripe)];
+    feet.clear();
     const auto end_foot = [&](const Column& c, int u, int v_end) {
       if (c.valid > 0 && static_cast<float>(c.support) >= config.feet_min_share * static_cast<float>(c.valid))
         feet.push_back({u, c.start, v_end, static_cast<std::size_t>(standing[c.id])});
@@ -215,7 +227,8 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
       lowest[f.k] = std::max(lowest[f.k], f.v1 - 1);
     }
   });
-  std::vector<int> lowest(objects.size(), -1);
+  std::vector<int>& lowest = buf.lowest;
+  lowest.assign(objects.size(), -1);
   for (int stripe = 0; stripe < stripes.count; ++stripe) {
     for (std::size_t k = 0; k < objects.size(); ++k) {
       lowest[k] = std::max(lowest[k], stripe_lowest[static_cast<std::size_t>(stripe) * objects.size() + k]);
@@ -224,6 +237,7 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
   for (std::size_t k = 0; k < objects.size(); ++k) {
     if (lowest[k] >= 0) objects[k].bbox[3] = std::max(objects[k].bbox[3], static_cast<double>(lowest[k] + 1));
   }
+  reset_standing();
 }
 
 }  // namespace sov::segmentation

@@ -65,7 +65,7 @@ void points_from_disparity(const cv::Mat& disparity, const pipeline::RectifiedGe
 }  // namespace
 
 struct SegmentationStage::Impl {
-  Impl(const SegmentationConfig& c, const std::optional<cv::Matx44d>& T)
+  Impl(const SegmentationConfig& c, const std::optional<cv::Matx44d>& T, const cv::Size& image_size)
       : config(c),
         gravity(c.ground.gravity_time_constant_s),
         ground(c.ground),
@@ -77,6 +77,24 @@ struct SegmentationStage::Impl {
         for (int k = 0; k < 3; ++k) R(r, k) = (*T)(r, k);
       R_imu_cam0 = R;
     }
+    if (image_size.width > 0 && image_size.height > 0) touch_buffers(image_size);
+  }
+
+  /// Sizes the frame's largest buffers for images of `size` and writes them once (the pages are
+  /// then mapped), leaving them empty: the cold start's points (a 2x2 block's each), the ground
+  /// fit's grid samples, the label images (two: the frame's and the previous one), the loose
+  /// ground, the points' heights and flags, the feet's label table. (The histograms sized by the
+  /// superpixel count or the focal length are left to the first frame.)
+  void touch_buffers(const cv::Size& size) {
+    const auto blocks = static_cast<std::size_t>(size.width / 2) * static_cast<std::size_t>(size.height / 2);
+    cold_points.assign(blocks, fusion::SegmentationPoint{});
+    cold_points.clear();
+    height.assign(blocks, 0.0f), is_ground.assign(blocks, 0), in_voi.assign(blocks, 0);
+    height.clear(), is_ground.clear(), in_voi.clear();
+    ground.touch_buffers(size);
+    for (int k = 0; k < 2; ++k) label_pool.push_back(cv::Mat::zeros(size, CV_16UC1));
+    loose_ground = cv::Mat::zeros(size, CV_8UC1);
+    touch_feet_buffers(feet_buffers, size.width);
   }
 
   SegmentationConfig config;
@@ -87,14 +105,58 @@ struct SegmentationStage::Impl {
   ObstacleSegmenter obstacles;
   BlockerMemory blocker_memory;
   IdAllocator ids;
+  // The frame's buffers, kept from frame to frame (their memory only: every frame rewrites them),
+  // so that after the first frames the stage allocates no large block: new memory page-faults at
+  // its first touch (some 8 us a 4 kB page on the shared development machine), which made the
+  // cold start's frames several times slower than the same work later.
   std::vector<fusion::SegmentationPoint> cold_points;
+  GroundLabelBuffers ground_label_buffers;
+  ObstacleFeetBuffers feet_buffers;
+  cv::Mat loose_ground;
+  std::vector<float> height;            ///< FrameContext::height's memory between frames
+  std::vector<std::uint8_t> is_ground;  ///< ... is_ground's
+  std::vector<std::uint8_t> in_voi;     ///< ... in_voi's
+  /// The label images handed out: one that nobody else holds any more (the scene log's writer,
+  /// previous_labels) is cleared and reused for the next frame's. At most kLabelPool of them.
+  std::vector<cv::Mat> label_pool;
   cv::Mat previous_labels;
   int frames_since_model_start = 0;  ///< frames fused since the model last (re)started
+
+  static constexpr std::size_t kLabelPool = 4;
+  /// A zeroed CV_16U label image of `size`: a pooled one nobody else holds, else a new one (kept in
+  /// the pool while it has room).
+  cv::Mat zeroed_labels(const cv::Size& size);
 };
 
+cv::Mat SegmentationStage::Impl::zeroed_labels(const cv::Size& size) {
+  for (cv::Mat& pooled : label_pool) {
+    // refcount 1: the pool's own reference only. Others only ever drop theirs (atomically), so a
+    // count of 1 stays 1 until the pool hands it out again.
+    if (pooled.u != nullptr && pooled.u->refcount == 1 && pooled.size() == size) {
+      pooled.setTo(0);
+      return pooled;
+    }
+  }
+  cv::Mat fresh = cv::Mat::zeros(size, CV_16UC1);
+  if (label_pool.size() < kLabelPool) {
+    label_pool.push_back(fresh);
+  } else {
+    // The pool is full of images still held (or of another size): replace one that is not held,
+    // else hand out a new one unpooled.
+    for (cv::Mat& pooled : label_pool) {
+      if (pooled.u == nullptr || pooled.u->refcount == 1) {
+        pooled = fresh;
+        break;
+      }
+    }
+  }
+  return fresh;
+}
+
 SegmentationStage::SegmentationStage(const SegmentationConfig& config,
-                                     const std::optional<cv::Matx44d>& T_imu_cam0, double budget_ms)
-    : Stage("segmentation", budget_ms), impl_(std::make_unique<Impl>(config, T_imu_cam0)) {}
+                                     const std::optional<cv::Matx44d>& T_imu_cam0, double budget_ms,
+                                     const cv::Size& image_size)
+    : Stage("segmentation", budget_ms), impl_(std::make_unique<Impl>(config, T_imu_cam0, image_size)) {}
 
 SegmentationStage::~SegmentationStage() = default;
 
@@ -121,6 +183,9 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   }
 
   FrameContext ctx;
+  ctx.height.swap(m.height);  // the kept memory (back to m at the frame's end)
+  ctx.is_ground.swap(m.is_ground);
+  ctx.in_voi.swap(m.in_voi);
   ctx.geometry = geo;
   ctx.disparity = &disp.disparity;
   if (in.motion != nullptr) {
@@ -161,7 +226,8 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   if (!m.previous_labels.empty() && m.previous_labels.size() == geo.size)
     ctx.previous_labels = &m.previous_labels;
 
-  const std::vector<std::uint8_t> ground_sp = label_ground_points(ctx, m.config.ground, m.config.voi);
+  const std::vector<std::uint8_t> ground_sp =
+      label_ground_points(ctx, m.config.ground, m.config.voi, &m.ground_label_buffers);
   // Side by side: the obstacles (serial), and the ground's painting then the free space, whose
   // last part reads the negatives' result. The negatives (serial) run on the lane that needs them
   // first (once_flag; the other finds them done, or waits for them): after the obstacles' find or
@@ -175,8 +241,8 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     std::call_once(negatives_found, [&] { neg = m.negatives.process(ctx, m.ids); });
   };
   ObstacleResult obs;
-  out.labels = cv::Mat::zeros(geo.size, CV_16UC1);
-  cv::Mat loose_ground;
+  out.labels = m.zeroed_labels(geo.size);
+  cv::Mat& loose_ground = m.loose_ground;
   side_by_side(
       [&] {
         ObstacleCandidates found = m.obstacles.find(ctx);
@@ -204,7 +270,8 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
     }
   }
   out.objects = std::move(obs.objects);
-  extend_obstacle_feet(out.labels, disp.disparity, geo, ctx.ground, m.config.ground, out.objects);
+  extend_obstacle_feet(out.labels, disp.disparity, geo, ctx.ground, m.config.ground, out.objects,
+                       &m.feet_buffers);
   drop_loose_ground(out.labels, loose_ground);  // after the feet: they walk over the loose ground
   out.objects.insert(out.objects.end(), neg.objects.begin(), neg.objects.end());
   out.points = pts.size();
@@ -212,6 +279,9 @@ Result<SegmentationFrame> SegmentationStage::process(const SegmentationInput& in
   for (std::uint8_t gnd : ctx.is_ground) ground_points += gnd;
   out.ground_points = ground_points;
   m.previous_labels = out.labels;
+  m.height.swap(ctx.height);
+  m.is_ground.swap(ctx.is_ground);
+  m.in_voi.swap(ctx.in_voi);
   return out;
 }
 

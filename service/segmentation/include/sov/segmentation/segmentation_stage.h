@@ -47,11 +47,13 @@ struct SegmentationFrame {
 };
 
 /// \brief Gravity-aware scene segmentation. `T_imu_cam0` (X_imu = T * X_cam0) places the IMU;
-/// without it the gravity direction is not used.
+/// without it the gravity direction is not used. `image_size`, the input's size when known,
+/// allocates and touches the frame's largest buffers at construction: the first frames then do
+/// not page-fault them in (on the development machine some 30 ms of the first frame's budget).
 class SegmentationStage final : public pipeline::Stage<SegmentationInput, SegmentationFrame> {
  public:
   SegmentationStage(const SegmentationConfig& config, const std::optional<cv::Matx44d>& T_imu_cam0,
-                    double budget_ms);
+                    double budget_ms, const cv::Size& image_size = {});
   ~SegmentationStage() override;
   Result<SegmentationFrame> process(const SegmentationInput& in) override;
 
