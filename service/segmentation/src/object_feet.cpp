@@ -45,6 +45,7 @@ void touch_feet_buffers(ObstacleFeetBuffers& buffers, int width) {
   buffers.up_col.assign(w, 0.0f);
   buffers.columns.assign(w, FeetColumn{});
   buffers.modes.assign(w, kFree);
+  buffers.face_memo.assign(w, FaceMemo{});
 }
 
 void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
@@ -118,6 +119,7 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
   columns.assign(static_cast<std::size_t>(w), Column{});
   std::vector<std::uint16_t>& modes = buf.modes;
   modes.assign(static_cast<std::size_t>(w), kFree);
+  buf.face_memo.assign(static_cast<std::size_t>(w), FaceMemo{});
   const Chunks stripes(w, kMinColumnsPerStripe);
   std::vector<int>& stripe_lowest = buf.stripe_lowest;
   stripe_lowest.assign(static_cast<std::size_t>(stripes.count) * objects.size(), -1);
@@ -127,6 +129,15 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
     int* lowest = stripe_lowest.data() + static_cast<std::size_t>(stripe) * objects.size();
     std::vector<Foot>& feet = buf.stripe_feet[static_cast<std::size_t>(stripe)];
     feet.clear();
+    // face_disparity, remembered per column for the last row and object asked: a face's end and
+    // its neighbours' at kFaceSpan (along_share) ask for the same ones along an object's lower
+    // edge. Exact: the stripe's labels do not change during its walk (its feet are written after).
+    const auto face_of = [&](int u, int v, std::uint16_t id) {
+      FaceMemo& memo = buf.face_memo[static_cast<std::size_t>(u)];
+      if (memo.v != v || memo.id != id)
+        memo = {v, id, face_disparity(labels, disparity, u, v, id, face_rows)};
+      return memo.d;
+    };
     const auto end_foot = [&](const Column& c, int u, int v_end) {
       if (c.valid > 0 && static_cast<float>(c.support) >= config.feet_min_share * static_cast<float>(c.valid))
         feet.push_back({u, c.start, v_end, static_cast<std::size_t>(standing[c.id])});
@@ -140,7 +151,7 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
       for (int side = 0; side < 2; ++side) {
         const int n = side == 0 ? u - kFaceSpan : u + kFaceSpan;
         if (n < u_begin || n >= u_end) continue;  // (the labels of other stripes change meanwhile)
-        const float d = face_disparity(labels, disparity, n, v, c.id, face_rows);
+        const float d = face_of(n, v, c.id);
         if (d > 0) est[side] = d, at[side] = n;
       }
       if (at[0] == at[1]) return 0.5f;
@@ -198,7 +209,7 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
                   2 * config.feet_max_height_m) {
             continue;
           }
-          c.face_disp = face_disparity(labels, disparity, u, v - 1, c.id, face_rows);
+          c.face_disp = face_of(u, v - 1, c.id);
           if (!(c.face_disp > 0)) continue;
           const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, v - 1, c));
           if (contact.height_m > config.feet_max_height_m) continue;

@@ -35,6 +35,13 @@ struct FootSpan {
   std::size_t k;
 };
 
+/// A column's last face disparity asked for in extend_obstacle_feet: of object `id` at row `v`.
+struct FaceMemo {
+  int v = -1;
+  std::uint16_t id = 0;
+  float d = 0;
+};
+
 /// \brief extend_obstacle_feet's tables, kept from frame to frame by the stage: the label -> object
 /// table (65536 entries, 256 kB) and the columns' states then reuse the last frame's pages, not new
 /// memory that page-faults at its first touch. Only their memory is kept: the label table is all -1
@@ -44,6 +51,7 @@ struct ObstacleFeetBuffers {
   std::vector<float> up_col;
   std::vector<FeetColumn> columns;
   std::vector<std::uint16_t> modes;
+  std::vector<FaceMemo> face_memo;
   std::vector<int> stripe_lowest, lowest;
   std::vector<std::vector<FootSpan>> stripe_feet;  ///< each stripe's feet
 };
