@@ -14,7 +14,9 @@ namespace {
 
 constexpr int kMinColumnsPerStripe = 160;  // a stripe: at least this many columns (parallel_chunks.h)
 constexpr int kMaxFaceRows = 32;           // the most of GroundConfig::feet_face_rows a column keeps
-constexpr int kFaceSpan = 8;               // columns either side for the face's orientation
+constexpr int kFaceSpan = 8;
+constexpr int kBusyBlock = 16;  // columns a busy row's idle-block test covers (two vectors)               //
+                                // columns either side for the face's orientation
 
 enum Mode : std::uint16_t { kFree = 0, kFace = 1, kFoot = 2 };  ///< a column's, in modes
 using Column = FeetColumn;
@@ -169,59 +171,67 @@ void extend_obstacle_feet(cv::Mat& labels, const cv::Mat& disparity,
           static_cast<float>(g.up.y() * (std::max(0, v - 1) + 0.5 - geometry.cy) * inv_f);
       const std::uint16_t* next1 = v + 1 < h ? labels.ptr<std::uint16_t>(v + 1) : nullptr;
       const std::uint16_t* next2 = v + 2 < h ? labels.ptr<std::uint16_t>(v + 2) : nullptr;
-      // A stripe's row with no object's pixel and no column carrying a face changes nothing (most
-      // rows of most stripes): one vectorised test skips it. (l + 1) >> 1 in 16 bits is 0 for
-      // kLabelNone and kLabelGround only.
-      std::uint16_t busy = 0;
-      for (int u = u_begin; u < u_end; ++u) {
-        busy |= static_cast<std::uint16_t>(
-            modes[static_cast<std::size_t>(u)] |
-            static_cast<std::uint16_t>(static_cast<std::uint16_t>(lrow[u] + 1) >> 1));
-      }
-      if (busy == 0) continue;
-      for (int u = u_begin; u < u_end; ++u) {
-        const std::uint16_t l = lrow[u];
-        std::uint16_t& mode = modes[static_cast<std::size_t>(u)];
-        const bool object = l != scene::kLabelNone && l != scene::kLabelGround;
-        if (!object && mode == kFree) continue;
-        Column& c = columns[static_cast<std::size_t>(u)];
-        if (object) {
-          if (standing[l] < 0) {
-            mode = kFree;  // a hanging object, a hole, or no object of this frame
-          } else {
-            c.id = l, mode = kFace;  // a gap in the face's labels that ends in it again is no foot
-          }
-          continue;
+      // A pixel with no object's label in a column carrying no face changes nothing: a stripe's
+      // row without another (most rows of most stripes) is skipped by one vectorised test, and so
+      // is each block of kBusyBlock columns without one in the other rows. (l + 1) >> 1 in 16 bits
+      // is 0 for kLabelNone and kLabelGround only.
+      const auto busy = [&](int u0, int u1) {
+        std::uint16_t bits = 0;
+        for (int u = u0; u < u1; ++u) {
+          bits |= static_cast<std::uint16_t>(
+              modes[static_cast<std::size_t>(u)] |
+              static_cast<std::uint16_t>(static_cast<std::uint16_t>(lrow[u] + 1) >> 1));
         }
-        const float d = drow[u];
-        if (mode == kFace) {
-          // A gap of a row or two in the face's labels (a 2x2 block the fused model lacks) is none
-          // of its foot: the face goes on under it.
-          if ((next1 != nullptr && next1[u] == c.id) || (next2 != nullptr && next2[u] == c.id)) continue;
-          // The first row under the face's labels: its disparity, and how high it is there. (A
-          // look at the last labelled pixel's own height first: most gaps in a face's labels are
-          // high above the ground, and the face's median costs a walk up the column.)
-          mode = kFree;
-          const float d_last = prev_drow[u];
-          if (d_last > 0 &&
-              (up_col[static_cast<std::size_t>(u)] + prev_up_row) * static_cast<float>(fb) / d_last +
-                      static_cast<float>(g.d) >
-                  2 * config.feet_max_height_m) {
+        return bits != 0;
+      };
+      if (!busy(u_begin, u_end)) continue;
+      for (int block = u_begin; block < u_end; block += kBusyBlock) {
+        const int block_end = std::min(block + kBusyBlock, u_end);
+        if (!busy(block, block_end)) continue;
+        for (int u = block; u < block_end; ++u) {
+          const std::uint16_t l = lrow[u];
+          std::uint16_t& mode = modes[static_cast<std::size_t>(u)];
+          const bool object = l != scene::kLabelNone && l != scene::kLabelGround;
+          if (!object && mode == kFree) continue;
+          Column& c = columns[static_cast<std::size_t>(u)];
+          if (object) {
+            if (standing[l] < 0) {
+              mode = kFree;  // a hanging object, a hole, or no object of this frame
+            } else {
+              c.id = l, mode = kFace;  // a gap in the face's labels that ends in it again is no foot
+            }
             continue;
           }
-          c.face_disp = face_of(u, v - 1, c.id);
-          if (!(c.face_disp > 0)) continue;
-          const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, v - 1, c));
-          if (contact.height_m > config.feet_max_height_m) continue;
-          mode = kFoot, c.start = v, c.valid = c.support = 0, c.contact_v = contact.row;
-        }
-        if (static_cast<float>(v) + 0.5f >= c.contact_v) {
-          end_foot(c, u, v);  // the face meets the ground here
-          continue;
-        }
-        if (d > 0) {
-          ++c.valid;
-          if (std::abs(d - c.face_disp) <= config.feet_tolerance_px) ++c.support;
+          const float d = drow[u];
+          if (mode == kFace) {
+            // A gap of a row or two in the face's labels (a 2x2 block the fused model lacks) is none
+            // of its foot: the face goes on under it.
+            if ((next1 != nullptr && next1[u] == c.id) || (next2 != nullptr && next2[u] == c.id)) continue;
+            // The first row under the face's labels: its disparity, and how high it is there. (A
+            // look at the last labelled pixel's own height first: most gaps in a face's labels are
+            // high above the ground, and the face's median costs a walk up the column.)
+            mode = kFree;
+            const float d_last = prev_drow[u];
+            if (d_last > 0 &&
+                (up_col[static_cast<std::size_t>(u)] + prev_up_row) * static_cast<float>(fb) / d_last +
+                        static_cast<float>(g.d) >
+                    2 * config.feet_max_height_m) {
+              continue;
+            }
+            c.face_disp = face_of(u, v - 1, c.id);
+            if (!(c.face_disp > 0)) continue;
+            const Contact contact = contact_of(u, v - 1, c.face_disp, along_share(u, v - 1, c));
+            if (contact.height_m > config.feet_max_height_m) continue;
+            mode = kFoot, c.start = v, c.valid = c.support = 0, c.contact_v = contact.row;
+          }
+          if (static_cast<float>(v) + 0.5f >= c.contact_v) {
+            end_foot(c, u, v);  // the face meets the ground here
+            continue;
+          }
+          if (d > 0) {
+            ++c.valid;
+            if (std::abs(d - c.face_disp) <= config.feet_tolerance_px) ++c.support;
+          }
         }
       }
     }
