@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -386,6 +387,36 @@ TEST(Obstacles, TwoWallsMeetingAtACornerAreTwoWalls) {
   EXPECT_NEAR(objects[1].center[0], 1.5, 0.06);
 }
 
+TEST(WallPlanes, WhatStereoPutsBehindAWallIsNoObjectWhatStandsPastItsEndIs) {
+  // One frame's disparity (the cold start) puts a fringe of a wall's points some tenths of a metre
+  // behind its plane, along their rays: outside wall_inlier_m, no plane of their own. The wall is
+  // opaque: they are no object (and do not move the wall). A box standing past the wall's end,
+  // seen beside it, is one.
+  SyntheticScene scene;
+  scene.add({-1.5f, 1.5f, 0.0f, 2.2f, 3.5f});  // the wall across the path
+  std::vector<fusion::SegmentationPoint> fringe;
+  std::minstd_rand rng(7);
+  std::uniform_real_distribution<float> behind(0.15f, 0.8f);
+  for (std::size_t i = 0; i < scene.points().size(); i += 8) {
+    fusion::SegmentationPoint p = scene.points()[i];
+    if (p.p_cam.y() > SyntheticScene::kCameraHeightM - 0.3f) continue;  // well above the ground
+    p.p_cam *= 1.0f + behind(rng) / p.p_cam.norm();
+    fringe.push_back(p);
+  }
+  scene.points().insert(scene.points().end(), fringe.begin(), fringe.end());
+  scene.add({2.0f, 2.5f, 0.0f, 1.2f, 4.5f});  // past the wall's end: its rays pass the wall by
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[0].center[2], 3.5, 0.05);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(objects[1].center[2], 4.5, 0.05);
+  // Without the rule the fringe is an obstacle inside the wall.
+  ObstacleConfig see_through;
+  see_through.wall_occluded_depth_m = 0;
+  EXPECT_GT(objects_of(scene, see_through).size(), 2u);
+}
+
 TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
   SyntheticScene scene;
   scene.add_side_wall(1.6f, 1.5f, 4.5f, 0.0f, 2.2f);
@@ -502,8 +533,10 @@ TEST(WallPlanes, ACutStripAlongAWallFoundIsThatWallNoSecondOne) {
     return extract_walls(ctx, select_obstacle_points(ctx, config, SceneVolume{}), config).count;
   };
   EXPECT_EQ(walls_with(ObstacleConfig{}), 1);
-  ObstacleConfig apart;  // without the rule the strip is a cut wall of its own
+  ObstacleConfig apart;  // the wall hides the strip behind it: no second wall either
   apart.wall_cut_apart_m = 0;
+  EXPECT_EQ(walls_with(apart), 1);
+  apart.wall_occluded_depth_m = 0;  // without both rules the strip is a cut wall of its own
   EXPECT_EQ(walls_with(apart), 2);
 }
 

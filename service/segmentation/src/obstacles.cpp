@@ -234,7 +234,10 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   const WallPoints walls = extract_walls(ctx, selected, config_, previous_walls_);
   previous_walls_ = walls.ends;
   const auto t_walls = std::chrono::steady_clock::now();
-  std::vector<std::uint8_t> rest = selected;
+  // What a wall hides is no object's (its stereo fringe behind it).
+  std::vector<std::uint8_t> visible = selected;
+  for (std::size_t i = 0; i < walls.hidden.size(); ++i) visible[i] = walls.hidden[i] != 0 ? 0 : visible[i];
+  std::vector<std::uint8_t> rest = visible;
   for (std::size_t i = 0; i < n; ++i) rest[i] = walls.point_wall[i] < 0 ? rest[i] : 0;
   UDisparityRegions regions = u_disparity_.segment(ctx, rest, config_);
   for (std::size_t i = 0; i < n; ++i) {
@@ -249,7 +252,7 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   merge_close_regions(ctx, config_, regions);
   const auto t_merge = std::chrono::steady_clock::now();
   if (config_.superpixel_refine)
-    refine_over_superpixels(ctx, selected, config_, regions.count, regions.point_region);
+    refine_over_superpixels(ctx, visible, config_, regions.count, regions.point_region);
   const auto t_refine = std::chrono::steady_clock::now();
 
   std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));

@@ -153,6 +153,19 @@ bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleC
   return across >= config.wall_min_view_width_m;
 }
 
+/// Is the top-view point (l, f) behind the wall `w` as the camera (the heading frame's origin)
+/// sees it: its viewing ray crosses the wall's line within its extent (tol beyond its ends), and
+/// it lies less than max_depth_m beyond the line? The wall is opaque: such a point is no surface
+/// of its own but the wall's, put behind it by the depth noise of stereo.
+bool hidden_behind(const WallLine& w, float l, float f, float tol, float max_depth_m) {
+  const float n_dot = w.nl * l + w.nf * f;  // the ray s * (l, f) meets the line at s = c / n_dot
+  if (std::abs(n_dot) < 1e-6f) return false;
+  const float s = w.c / n_dot;
+  if (!(s > 0.0f && s < 1.0f) || w.distance(l, f) >= max_depth_m) return false;
+  const float t = s * w.along(l, f);
+  return t >= w.t0 - tol && t <= w.t1 + tol;
+}
+
 }  // namespace
 
 WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t>& selected,
@@ -160,6 +173,7 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
   const auto& pts = *ctx.points;
   WallPoints out;
   out.point_wall.assign(pts.size(), -1);
+  out.hidden.assign(pts.size(), 0);
   if (!ctx.ground || ctx.height.size() != pts.size()) return out;
   const Eigen::Vector3f right = ctx.ground->right.cast<float>(), forward = ctx.ground->forward.cast<float>();
   std::size_t candidates = 0;
@@ -246,9 +260,16 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     if (!found) break;
     const WallLine best = *found;
     walls.push_back(best);
-    std::erase_if(sample, [&](const TopPoint& p) {
+    const auto on_best = [&](const TopPoint& p) {
       const float t = best.along(p.l, p.f);
       return best.distance(p.l, p.f) < tol && t >= best.t0 - tol && t <= best.t1 + tol;
+    };
+    // Its points, and what it hides (no second wall from its fringe behind it).
+    float best_top = std::numeric_limits<float>::lowest();
+    for (const TopPoint& p : sample) best_top = on_best(p) ? std::max(best_top, p.h) : best_top;
+    std::erase_if(sample, [&](const TopPoint& p) {
+      return on_best(p) || (config.wall_occluded_depth_m > 0 && p.h <= best_top &&
+                            hidden_behind(best, p.l, p.f, tol, config.wall_occluded_depth_m));
     });
   }
   out.count = static_cast<int>(walls.size());
@@ -261,6 +282,8 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     };
     out.ends.emplace_back(at(w.t0), at(w.t1));
   }
+  // Each wall's top: the highest of its points (what is seen over it is not behind it).
+  std::vector<float> top(walls.size(), std::numeric_limits<float>::lowest());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
     const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);
@@ -268,6 +291,19 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       const float t = walls[w].along(l, f);
       if (walls[w].distance(l, f) < tol && t >= walls[w].t0 - tol && t <= walls[w].t1 + tol) {
         out.point_wall[i] = static_cast<int>(w);
+        top[w] = std::max(top[w], ctx.height[i]);
+        break;
+      }
+    }
+  }
+  if (config.wall_occluded_depth_m > 0) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (selected[i] == 0 || out.point_wall[i] >= 0) continue;
+      const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (ctx.height[i] > top[w] || !hidden_behind(walls[w], l, f, tol, config.wall_occluded_depth_m))
+          continue;
+        out.hidden[i] = 1;
         break;
       }
     }

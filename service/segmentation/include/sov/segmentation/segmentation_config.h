@@ -211,6 +211,14 @@ struct ObstacleConfig {
   /// Points within this of a wall's plane are the wall's (wall_planes.h): the strip of a box
   /// standing against it goes with the wall.
   float wall_inlier_m = 0.10f;
+  /// A wall is opaque: a point behind a wall's plane where the camera sees the wall (its viewing
+  /// ray crosses the wall within its extent, the point no higher than the wall's top) and less
+  /// than this beyond the plane is stereo's depth noise of the wall, no object's (nor a second
+  /// wall's); 0 turns the rule off. A wall seen across the view at 2-4 m in one frame's disparity (the cold
+  /// start) has a fringe of its points 0.1-0.8 m behind its plane, outside wall_inlier_m, which became an
+  /// obstacle inside the wall (on the dev seeds 31-33 of main, 24 of the 73 false obstacles of the
+  /// first four frames: a median 0.32-0.36 m behind, 90 % under 0.84 m).
+  float wall_occluded_depth_m = 1.0f;
   /// A wall plane that reaches the image's left or right side (a point within wall_cut_side_px
   /// of it) is cut by it and goes on out of view: the wall beside the path, seen from its near
   /// end at the image's side to where a box before it or its end hides it, shows 1.0-1.2 m of
