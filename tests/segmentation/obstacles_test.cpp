@@ -417,6 +417,23 @@ TEST(WallPlanes, WhatStereoPutsBehindAWallIsNoObjectWhatStandsPastItsEndIs) {
   EXPECT_GT(objects_of(scene, see_through).size(), 2u);
 }
 
+TEST(Obstacles, ScatteredPointsOverALargeBoxAreNoObjectASurfaceIs) {
+  // The same face 1 m wide and 2 m tall 3 m ahead: every 60th point of it (under 2 % of its
+  // blocks, a sparse scatter) is nothing seen; every 10th (a dark, partly confirmed face) is.
+  const FrontBox face{-0.5f, 0.5f, 0.0f, 2.0f, 3.0f};
+  SyntheticScene scatter;
+  scatter.add(face, 60);
+  EXPECT_TRUE(objects_of(scatter).empty());
+  ObstacleConfig any_fill;
+  any_fill.min_fill = 0;
+  EXPECT_EQ(objects_of(scatter, any_fill).size(), 1u);
+  SyntheticScene sparse_face;
+  sparse_face.add(face, 10);
+  const auto objects = objects_of(sparse_face);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].center[2], 3.0, 0.01);
+}
+
 TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
   SyntheticScene scene;
   scene.add_side_wall(1.6f, 1.5f, 4.5f, 0.0f, 2.2f);

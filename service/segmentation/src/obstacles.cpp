@@ -287,6 +287,9 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
          seen_height_m(ctx, o) < config_.head_height_min_height_m ||
          (seen_width_m(ctx, o) < config_.head_height_min_width_m && !cut_by_image_side(ctx, o))))
       continue;
+    // A surface fills its image box (scattered points that a merge or a wall's fringe joined do not).
+    if (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) < config_.min_fill)
+      continue;
     if (mostly_past_far_bound(ctx, members[r], o, past, config_, voi_)) continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());

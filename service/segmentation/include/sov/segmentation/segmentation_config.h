@@ -152,6 +152,13 @@ struct ObstacleConfig {
   bool superpixel_refine = true;
   /// An object needs this many points.
   int min_points = 40;
+  /// ... and fills at least this share of its image box with them (each point the fused model's
+  /// 2x2 block): a surface seen is dense where it is, while a few scattered points that a merge,
+  /// a wall's depth fringe or a streak joined span a large box with next to nothing in it (on the
+  /// dev seeds 31-33, 20 false obstacles and walls filled under 0.03 of their box, a median 0.01,
+  /// no true one under 0.04; true objects a median 0.6). head_height_min_fill is the hanging
+  /// objects' stricter bar.
+  float min_fill = 0.03f;
   /// An object at the VOI's far bound is out of it when more than this share of its surface's
   /// points lie past the bound (obstacles.h, mostly_past_far_bound): the points are selected one
   /// by one, so the stereo depth noise of a surface just beyond 5 m leaves a fringe of it inside
