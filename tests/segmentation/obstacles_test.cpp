@@ -114,6 +114,31 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
 }
 
+TEST(Obstacles, AHangingObjectOfUnconfirmedPointsIsReportedFromItsSecondFrame) {
+  // The cold start's points are one frame's disparity (confidence 1): a sign seen so in one frame
+  // is tracked but not reported; seen again in the next, it is, with its id. The pole standing
+  // under it is reported at once, and so is a sign of confirmed points.
+  const auto frame_of = [](float confidence) {
+    SyntheticScene scene;
+    scene.add({1.0f, 1.12f, 0.0f, 2.1f, 3.0f});  // the pole
+    scene.add({0.2f, 1.0f, 1.4f, 1.9f, 2.95f});  // the sign
+    for (auto& p : scene.points()) p.confidence = confidence;
+    return scene;
+  };
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  SyntheticScene cold = frame_of(1);
+  const auto first = seg.process(cold.context(), ids).objects;
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_FALSE(first[0].head_height);
+  const auto second = by_x(seg.process(cold.context(), ids).objects);
+  ASSERT_EQ(second.size(), 2u);
+  EXPECT_TRUE(second[0].head_height);
+  EXPECT_EQ(second[1].id, first[0].id);
+  SyntheticScene warm = frame_of(5);
+  ASSERT_EQ(objects_of(warm).size(), 2u);
+}
+
 TEST(Obstacles, ASignSeenPartlyOverABoxBeforeItIsOneHeadHeightObject) {
   // Under the sign's left end the box nearer the camera hides what is below it in the image: those
   // cells cannot tell that they hang, but none of their points is low, so they are the sign's.

@@ -51,6 +51,10 @@ float box_iou_3d(const ObjectBox& a, const ObjectBox& b) {
   return inter / std::max(1e-9f, va + vb - inter);
 }
 
+bool ObjectTracker::seen_before(int id) const {
+  return std::find(new_ids_.begin(), new_ids_.end(), id) == new_ids_.end();
+}
+
 std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candidates,
                                        const Eigen::Isometry3d& T_curr_prev, IdAllocator& ids) {
   // Where the previous objects are now: moved by the camera's motion (kept for the velocity) and
@@ -183,6 +187,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     }
   }
   // 3. New ids; then this frame's objects, with the recently missed ones kept for a while.
+  new_ids_.clear();
   std::vector<Track> next;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     Track track;
@@ -191,6 +196,7 @@ std::vector<int> ObjectTracker::assign(const std::vector<TrackCandidate>& candid
     track.wall = candidates[k].wall;
     if (out[k] == 0) {
       track.id = out[k] = ids.next();
+      new_ids_.push_back(track.id);
     } else {
       for (std::size_t t = 0; t < tracks_.size(); ++t) {
         if (tracks_[t].id != out[k]) continue;

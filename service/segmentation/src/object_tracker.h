@@ -41,6 +41,8 @@ class ObjectTracker {
   /// One id per candidate; remembers the candidates as this frame's objects.
   std::vector<int> assign(const std::vector<TrackCandidate>& candidates, const Eigen::Isometry3d& T_curr_prev,
                           IdAllocator& ids);
+  /// After assign(): whether the object `id` was tracked before this frame (not a new id of it).
+  bool seen_before(int id) const;
 
  private:
   struct Track {
@@ -56,6 +58,7 @@ class ObjectTracker {
   };
   ObstacleConfig config_;
   std::vector<Track> tracks_;
+  std::vector<int> new_ids_;  ///< the ids the last assign() drew
 };
 
 /// IoU of two axis-aligned 3-D boxes.

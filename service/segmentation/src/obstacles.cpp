@@ -129,6 +129,16 @@ bool mostly_past_far_bound(const FrameContext& ctx, const std::vector<int>& memb
          config.far_bound_max_share * static_cast<double>(beyond + members.size());
 }
 
+bool unconfirmed_hanging(const FrameContext& ctx, const std::vector<int>& members,
+                         const scene::SceneObject& object, const ObstacleConfig& config) {
+  if (!object.head_height || members.empty()) return false;
+  const auto unconfirmed = std::count_if(members.begin(), members.end(), [&](int i) {
+    const fusion::SegmentationPoint& p = (*ctx.points)[static_cast<std::size_t>(i)];
+    return !p.dynamic && p.confidence < config.unconfirmed_confidence;
+  });
+  return 2 * static_cast<std::size_t>(unconfirmed) > members.size();
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -301,6 +311,7 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
     c.box = box_of(o);
     c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);
+    found.unconfirmed.push_back(unconfirmed_hanging(ctx, members[r], o, config_) ? 1 : 0);
     out.objects.push_back(o);
     found.members.push_back(std::move(members[r]));
   }
@@ -319,10 +330,15 @@ ObstacleResult ObstacleSegmenter::assign_ids(ObstacleCandidates found, IdAllocat
   const auto start = std::chrono::steady_clock::now();
   ObstacleResult out = std::move(found.result);
   const std::vector<int> object_ids = tracker_.assign(found.candidates, found.T_curr_prev, ids);
+  // A hanging object of unconfirmed points is tracked from its first frame, reported from its second.
+  std::vector<scene::SceneObject> reported;
   for (std::size_t k = 0; k < found.members.size(); ++k) {
+    if (found.unconfirmed[k] != 0 && !tracker_.seen_before(object_ids[k])) continue;
     out.objects[k].id = object_ids[k];
+    reported.push_back(out.objects[k]);
     for (int i : found.members[k]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
   }
+  out.objects = std::move(reported);
   if (print_timing_) {
     const double ids_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -28,6 +28,9 @@ struct ObstacleCandidates {
   ObstacleResult result;                   ///< the objects, id 0; point_object all 0
   std::vector<TrackCandidate> candidates;  ///< one an object, for the tracker
   std::vector<std::vector<int>> members;   ///< each object's points (indices into ctx.points)
+  /// Per object: 1 a hanging one of points no frame confirmed yet (unconfirmed_hanging): reported
+  /// only when its track was seen in the previous frame.
+  std::vector<std::uint8_t> unconfirmed;
   Eigen::Isometry3d T_curr_prev = Eigen::Isometry3d::Identity();  ///< the frame's motion
   // For SOV_OBSTACLES_TIMING's line, printed by assign_ids: find's time and its parts' (walls,
   // histogram, merge, superpixels, objects), the frame's points and its regions before the merge.
@@ -57,6 +60,12 @@ class ObstacleSegmenter {
   std::vector<float> scratch_;
   std::vector<WallEnds> previous_walls_;  ///< last frame's walls, its camera frame
 };
+
+/// Is the object of the points `members` a hanging one of unconfirmed points: more than half of
+/// them static with a confidence under unconfirmed_confidence (one frame's disparity, the cold
+/// start's)?
+bool unconfirmed_hanging(const FrameContext& ctx, const std::vector<int>& members,
+                         const scene::SceneObject& object, const ObstacleConfig& config);
 
 /// Each superpixel takes the dominant region of its points (`point_region`, -1 none); every
 /// selected point on it at that region's depth there (within merge_gap_m + merge_gap_per_m * z of

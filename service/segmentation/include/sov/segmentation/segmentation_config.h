@@ -263,6 +263,13 @@ struct ObstacleConfig {
   /// false). Not dynamic_share: a branch entering the view at the image's side is 30 % dynamic
   /// for a few frames (points made anew there).
   float hanging_max_dynamic_share = 0.5f;
+  /// A hanging object of unconfirmed points (more than half of them static with a confidence, the
+  /// frames the fusion tracked them, under this: one frame's disparity, the cold start's) is
+  /// reported only from the second frame its track is seen in: the fused model confirms a point
+  /// over frames, one frame's disparity has streaks and blobs of mismatches hanging in the air
+  /// (on the dev seeds 31-33 of main, 38 of the 54 head-height detections of the first four
+  /// frames were false; 26 of them, and 3 true ones, had no track in the frame before).
+  float unconfirmed_confidence = 2.0f;
   /// An object keeps the previous id most of its points had when at least this share of its
   /// points that were in the previous frame's label image had it (a person's points are mostly
   /// re-created every frame: they carry no label and do not count).
