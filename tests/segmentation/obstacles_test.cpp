@@ -442,6 +442,23 @@ TEST(WallPlanes, WhatStereoPutsBehindAWallIsNoObjectWhatStandsPastItsEndIs) {
   EXPECT_GT(objects_of(scene, see_through).size(), 2u);
 }
 
+TEST(WallPlanes, WhatIsSeenOverALowerPartOfAWallIsNotHiddenByIt) {
+  // A wall across the path, 2.2 m tall on the left, 1.2 m on the right; a box 0.6 m behind its
+  // lower part stands 2 m tall: its upper part is seen over the wall (its top there, not the
+  // wall's highest point elsewhere, says what the wall hides).
+  SyntheticScene scene;
+  scene.add({-1.5f, 0.0f, 0.0f, 2.2f, 3.5f});
+  scene.add({0.0f, 1.5f, 0.0f, 1.2f, 3.5f});
+  scene.add({0.3f, 0.9f, 0.0f, 2.0f, 4.1f});
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  const auto& box = objects[0].center[2] > objects[1].center[2] ? objects[0] : objects[1];
+  EXPECT_EQ(box.object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(box.center[2], 4.1, 0.05);
+  EXPECT_NEAR(box.center[0], 0.6, 0.05);
+}
+
 TEST(Obstacles, ScatteredPointsOverALargeBoxAreNoObjectASurfaceIs) {
   // The same face 1 m wide and 2 m tall 3 m ahead: every 60th point of it (under 2 % of its
   // blocks, a sparse scatter) is nothing seen; every 10th (a dark, partly confirmed face) is.

@@ -153,17 +153,44 @@ bool wall_extent(const std::vector<TopPoint>& sample, float tol, const ObstacleC
   return across >= config.wall_min_view_width_m;
 }
 
-/// Is the top-view point (l, f) behind the wall `w` as the camera (the heading frame's origin)
-/// sees it: its viewing ray crosses the wall's line within its extent (tol beyond its ends), and
-/// it lies less than max_depth_m beyond the line? The wall is opaque: such a point is no surface
-/// of its own but the wall's, put behind it by the depth noise of stereo.
-bool hidden_behind(const WallLine& w, float l, float f, float tol, float max_depth_m) {
+/// The top of a wall (its highest point) in each kBinM slice along it, tol beyond its ends: what
+/// is seen over the wall, or through a gap in it (a slice without its points), is not behind it.
+class SliceTops {
+ public:
+  SliceTops(const WallLine& w, float tol)
+      : start_(w.t0 - tol),
+        top_(static_cast<std::size_t>(
+                 std::clamp(static_cast<int>((w.t1 - w.t0 + 2 * tol) / kBinM) + 1, 1, kMaxBins)),
+             std::numeric_limits<float>::lowest()) {}
+  void add(float t, float h) {
+    const int b = bin(t);
+    if (b >= 0) top_[static_cast<std::size_t>(b)] = std::max(top_[static_cast<std::size_t>(b)], h);
+  }
+  bool covers(float t, float h) const {
+    const int b = bin(t);
+    return b >= 0 && h <= top_[static_cast<std::size_t>(b)];
+  }
+
+ private:
+  int bin(float t) const {
+    const float x = (t - start_) / kBinM;
+    return x >= 0 && x < static_cast<float>(top_.size()) ? static_cast<int>(x) : -1;
+  }
+  float start_;
+  std::vector<float> top_;
+};
+
+/// Is the top-view point (l, f), h above the ground, behind the wall `w` as the camera (the
+/// heading frame's origin) sees it: its viewing ray crosses the wall's line where the wall stands
+/// at least as high as h (`tops`), and it lies less than max_depth_m beyond the line? The wall is
+/// opaque: such a point is no surface of its own, but the wall's, put behind it by the depth noise
+/// of stereo.
+bool hidden_behind(const WallLine& w, const SliceTops& tops, float l, float f, float h, float max_depth_m) {
   const float n_dot = w.nl * l + w.nf * f;  // the ray s * (l, f) meets the line at s = c / n_dot
   if (std::abs(n_dot) < 1e-6f) return false;
   const float s = w.c / n_dot;
   if (!(s > 0.0f && s < 1.0f) || w.distance(l, f) >= max_depth_m) return false;
-  const float t = s * w.along(l, f);
-  return t >= w.t0 - tol && t <= w.t1 + tol;
+  return tops.covers(s * w.along(l, f), h);
 }
 
 }  // namespace
@@ -265,11 +292,13 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       return best.distance(p.l, p.f) < tol && t >= best.t0 - tol && t <= best.t1 + tol;
     };
     // Its points, and what it hides (no second wall from its fringe behind it).
-    float best_top = std::numeric_limits<float>::lowest();
-    for (const TopPoint& p : sample) best_top = on_best(p) ? std::max(best_top, p.h) : best_top;
+    SliceTops best_tops(best, tol);
+    for (const TopPoint& p : sample) {
+      if (on_best(p)) best_tops.add(best.along(p.l, p.f), p.h);
+    }
     std::erase_if(sample, [&](const TopPoint& p) {
-      return on_best(p) || (config.wall_occluded_depth_m > 0 && p.h <= best_top &&
-                            hidden_behind(best, p.l, p.f, tol, config.wall_occluded_depth_m));
+      return on_best(p) || (config.wall_occluded_depth_m > 0 &&
+                            hidden_behind(best, best_tops, p.l, p.f, p.h, config.wall_occluded_depth_m));
     });
   }
   out.count = static_cast<int>(walls.size());
@@ -282,8 +311,8 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     };
     out.ends.emplace_back(at(w.t0), at(w.t1));
   }
-  // Each wall's top: the highest of its points (what is seen over it is not behind it).
-  std::vector<float> top(walls.size(), std::numeric_limits<float>::lowest());
+  std::vector<SliceTops> tops;
+  for (const WallLine& w : walls) tops.emplace_back(w, tol);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (selected[i] == 0) continue;
     const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);
@@ -291,7 +320,7 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       const float t = walls[w].along(l, f);
       if (walls[w].distance(l, f) < tol && t >= walls[w].t0 - tol && t <= walls[w].t1 + tol) {
         out.point_wall[i] = static_cast<int>(w);
-        top[w] = std::max(top[w], ctx.height[i]);
+        tops[w].add(t, ctx.height[i]);
         break;
       }
     }
@@ -301,8 +330,7 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
       if (selected[i] == 0 || out.point_wall[i] >= 0) continue;
       const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);
       for (std::size_t w = 0; w < walls.size(); ++w) {
-        if (ctx.height[i] > top[w] || !hidden_behind(walls[w], l, f, tol, config.wall_occluded_depth_m))
-          continue;
+        if (!hidden_behind(walls[w], tops[w], l, f, ctx.height[i], config.wall_occluded_depth_m)) continue;
         out.hidden[i] = 1;
         break;
       }

@@ -25,8 +25,8 @@ using WallEnds = std::pair<Eigen::Vector3f, Eigen::Vector3f>;
 
 struct WallPoints {
   std::vector<int> point_wall;  ///< per point: wall 0..count-1, -1 none
-  /// Per point: 1 when a wall hides it (behind the wall where the camera sees the wall, less than
-  /// wall_occluded_depth_m beyond it, no higher than its top): stereo's depth noise of the wall,
+  /// Per point: 1 when a wall hides it (behind the wall where the camera sees the wall at least as
+  /// high as the point, less than wall_occluded_depth_m beyond it): stereo's depth noise of the wall,
   /// no surface of its own, so no object's.
   std::vector<std::uint8_t> hidden;
   int count = 0;

@@ -219,7 +219,7 @@ struct ObstacleConfig {
   /// standing against it goes with the wall.
   float wall_inlier_m = 0.10f;
   /// A wall is opaque: a point behind a wall's plane where the camera sees the wall (its viewing
-  /// ray crosses the wall within its extent, the point no higher than the wall's top) and less
+  /// ray crosses the wall where it stands at least as high as the point) and less
   /// than this beyond the plane is stereo's depth noise of the wall, no object's (nor a second
   /// wall's); 0 turns the rule off. A wall seen across the view at 2-4 m in one frame's disparity (the cold
   /// start) has a fringe of its points 0.1-0.8 m behind its plane, outside wall_inlier_m, which became an
