@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +112,31 @@ TEST(Obstacles, ASignHangingFromAPoleIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(objects[0].center[1], SyntheticScene::kCameraHeightM - 1.65, 0.05);
   EXPECT_FALSE(objects[1].head_height);
   EXPECT_NEAR(objects[1].center[0], 1.06, 0.03);
+}
+
+TEST(Obstacles, AHangingObjectOfUnconfirmedPointsIsReportedFromItsSecondFrame) {
+  // The cold start's points are one frame's disparity (confidence 1): a sign seen so in one frame
+  // is tracked but not reported; seen again in the next, it is, with its id. The pole standing
+  // under it is reported at once, and so is a sign of confirmed points.
+  const auto frame_of = [](float confidence) {
+    SyntheticScene scene;
+    scene.add({1.0f, 1.12f, 0.0f, 2.1f, 3.0f});  // the pole
+    scene.add({0.2f, 1.0f, 1.4f, 1.9f, 2.95f});  // the sign
+    for (auto& p : scene.points()) p.confidence = confidence;
+    return scene;
+  };
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  SyntheticScene cold = frame_of(1);
+  const auto first = seg.process(cold.context(), ids).objects;
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_FALSE(first[0].head_height);
+  const auto second = by_x(seg.process(cold.context(), ids).objects);
+  ASSERT_EQ(second.size(), 2u);
+  EXPECT_TRUE(second[0].head_height);
+  EXPECT_EQ(second[1].id, first[0].id);
+  SyntheticScene warm = frame_of(5);
+  ASSERT_EQ(objects_of(warm).size(), 2u);
 }
 
 TEST(Obstacles, ASignSeenPartlyOverABoxBeforeItIsOneHeadHeightObject) {
@@ -386,6 +412,70 @@ TEST(Obstacles, TwoWallsMeetingAtACornerAreTwoWalls) {
   EXPECT_NEAR(objects[1].center[0], 1.5, 0.06);
 }
 
+TEST(WallPlanes, WhatStereoPutsBehindAWallIsNoObjectWhatStandsPastItsEndIs) {
+  // One frame's disparity (the cold start) puts a fringe of a wall's points some tenths of a metre
+  // behind its plane, along their rays: outside wall_inlier_m, no plane of their own. The wall is
+  // opaque: they are no object (and do not move the wall). A box standing past the wall's end,
+  // seen beside it, is one.
+  SyntheticScene scene;
+  scene.add({-1.5f, 1.5f, 0.0f, 2.2f, 3.5f});  // the wall across the path
+  std::vector<fusion::SegmentationPoint> fringe;
+  std::minstd_rand rng(7);
+  std::uniform_real_distribution<float> behind(0.15f, 0.8f);
+  for (std::size_t i = 0; i < scene.points().size(); i += 8) {
+    fusion::SegmentationPoint p = scene.points()[i];
+    if (p.p_cam.y() > SyntheticScene::kCameraHeightM - 0.3f) continue;  // well above the ground
+    p.p_cam *= 1.0f + behind(rng) / p.p_cam.norm();
+    fringe.push_back(p);
+  }
+  scene.points().insert(scene.points().end(), fringe.begin(), fringe.end());
+  scene.add({2.0f, 2.5f, 0.0f, 1.2f, 4.5f});  // past the wall's end: its rays pass the wall by
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].object_class, scene::ObjectClass::kWall);
+  EXPECT_NEAR(objects[0].center[2], 3.5, 0.05);
+  EXPECT_EQ(objects[1].object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(objects[1].center[2], 4.5, 0.05);
+  // Without the rule the fringe is an obstacle inside the wall.
+  ObstacleConfig see_through;
+  see_through.wall_occluded_depth_m = 0;
+  EXPECT_GT(objects_of(scene, see_through).size(), 2u);
+}
+
+TEST(WallPlanes, WhatIsSeenOverALowerPartOfAWallIsNotHiddenByIt) {
+  // A wall across the path, 2.2 m tall on the left, 1.2 m on the right; a box 0.6 m behind its
+  // lower part stands 2 m tall: its upper part is seen over the wall (its top there, not the
+  // wall's highest point elsewhere, says what the wall hides).
+  SyntheticScene scene;
+  scene.add({-1.5f, 0.0f, 0.0f, 2.2f, 3.5f});
+  scene.add({0.0f, 1.5f, 0.0f, 1.2f, 3.5f});
+  scene.add({0.3f, 0.9f, 0.0f, 2.0f, 4.1f});
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_EQ(objects.size(), 2u);
+  const auto& box = objects[0].center[2] > objects[1].center[2] ? objects[0] : objects[1];
+  EXPECT_EQ(box.object_class, scene::ObjectClass::kObstacle);
+  EXPECT_NEAR(box.center[2], 4.1, 0.05);
+  EXPECT_NEAR(box.center[0], 0.6, 0.05);
+}
+
+TEST(Obstacles, ScatteredPointsOverALargeBoxAreNoObjectASurfaceIs) {
+  // The same face 1 m wide and 2 m tall 3 m ahead: every 60th point of it (under 2 % of its
+  // blocks, a sparse scatter) is nothing seen; every 10th (a dark, partly confirmed face) is.
+  const FrontBox face{-0.5f, 0.5f, 0.0f, 2.0f, 3.0f};
+  SyntheticScene scatter;
+  scatter.add(face, 60);
+  EXPECT_TRUE(objects_of(scatter).empty());
+  ObstacleConfig any_fill;
+  any_fill.min_fill = 0;
+  EXPECT_EQ(objects_of(scatter, any_fill).size(), 1u);
+  SyntheticScene sparse_face;
+  sparse_face.add(face, 10);
+  const auto objects = objects_of(sparse_face);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_NEAR(objects[0].center[2], 3.0, 0.01);
+}
+
 TEST(WallPlanes, AWallsEndsCarryItToTheNextFrameAndAPriorMakesNoWall) {
   SyntheticScene scene;
   scene.add_side_wall(1.6f, 1.5f, 4.5f, 0.0f, 2.2f);
@@ -502,8 +592,10 @@ TEST(WallPlanes, ACutStripAlongAWallFoundIsThatWallNoSecondOne) {
     return extract_walls(ctx, select_obstacle_points(ctx, config, SceneVolume{}), config).count;
   };
   EXPECT_EQ(walls_with(ObstacleConfig{}), 1);
-  ObstacleConfig apart;  // without the rule the strip is a cut wall of its own
+  ObstacleConfig apart;  // the wall hides the strip behind it: no second wall either
   apart.wall_cut_apart_m = 0;
+  EXPECT_EQ(walls_with(apart), 1);
+  apart.wall_occluded_depth_m = 0;  // without both rules the strip is a cut wall of its own
   EXPECT_EQ(walls_with(apart), 2);
 }
 

@@ -129,6 +129,16 @@ bool mostly_past_far_bound(const FrameContext& ctx, const std::vector<int>& memb
          config.far_bound_max_share * static_cast<double>(beyond + members.size());
 }
 
+bool unconfirmed_hanging(const FrameContext& ctx, const std::vector<int>& members,
+                         const scene::SceneObject& object, const ObstacleConfig& config) {
+  if (!object.head_height || members.empty()) return false;
+  const auto unconfirmed = std::count_if(members.begin(), members.end(), [&](int i) {
+    const fusion::SegmentationPoint& p = (*ctx.points)[static_cast<std::size_t>(i)];
+    return !p.dynamic && p.confidence < config.unconfirmed_confidence;
+  });
+  return 2 * static_cast<std::size_t>(unconfirmed) > members.size();
+}
+
 ObstacleSegmenter::ObstacleSegmenter(const ObstacleConfig& config, const SceneVolume& voi)
     : config_(config),
       voi_(voi),
@@ -234,7 +244,10 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   const WallPoints walls = extract_walls(ctx, selected, config_, previous_walls_);
   previous_walls_ = walls.ends;
   const auto t_walls = std::chrono::steady_clock::now();
-  std::vector<std::uint8_t> rest = selected;
+  // What a wall hides is no object's (its stereo fringe behind it).
+  std::vector<std::uint8_t> visible = selected;
+  for (std::size_t i = 0; i < walls.hidden.size(); ++i) visible[i] = walls.hidden[i] != 0 ? 0 : visible[i];
+  std::vector<std::uint8_t> rest = visible;
   for (std::size_t i = 0; i < n; ++i) rest[i] = walls.point_wall[i] < 0 ? rest[i] : 0;
   UDisparityRegions regions = u_disparity_.segment(ctx, rest, config_);
   for (std::size_t i = 0; i < n; ++i) {
@@ -249,7 +262,7 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
   merge_close_regions(ctx, config_, regions);
   const auto t_merge = std::chrono::steady_clock::now();
   if (config_.superpixel_refine)
-    refine_over_superpixels(ctx, selected, config_, regions.count, regions.point_region);
+    refine_over_superpixels(ctx, visible, config_, regions.count, regions.point_region);
   const auto t_refine = std::chrono::steady_clock::now();
 
   std::vector<std::vector<int>> members(static_cast<std::size_t>(regions.count));
@@ -284,6 +297,9 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
          seen_height_m(ctx, o) < config_.head_height_min_height_m ||
          (seen_width_m(ctx, o) < config_.head_height_min_width_m && !cut_by_image_side(ctx, o))))
       continue;
+    // A surface fills its image box (scattered points that a merge or a wall's fringe joined do not).
+    if (fill_of_box({o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}, members[r].size()) < config_.min_fill)
+      continue;
     if (mostly_past_far_bound(ctx, members[r], o, past, config_, voi_)) continue;
     TrackCandidate c;
     c.points = static_cast<int>(members[r].size());
@@ -295,6 +311,7 @@ ObstacleCandidates ObstacleSegmenter::find(const FrameContext& ctx) {
     c.box = box_of(o);
     c.wall = o.object_class == scene::ObjectClass::kWall;
     candidates.push_back(c);
+    found.unconfirmed.push_back(unconfirmed_hanging(ctx, members[r], o, config_) ? 1 : 0);
     out.objects.push_back(o);
     found.members.push_back(std::move(members[r]));
   }
@@ -313,10 +330,15 @@ ObstacleResult ObstacleSegmenter::assign_ids(ObstacleCandidates found, IdAllocat
   const auto start = std::chrono::steady_clock::now();
   ObstacleResult out = std::move(found.result);
   const std::vector<int> object_ids = tracker_.assign(found.candidates, found.T_curr_prev, ids);
+  // A hanging object of unconfirmed points is tracked from its first frame, reported from its second.
+  std::vector<scene::SceneObject> reported;
   for (std::size_t k = 0; k < found.members.size(); ++k) {
+    if (found.unconfirmed[k] != 0 && !tracker_.seen_before(object_ids[k])) continue;
     out.objects[k].id = object_ids[k];
+    reported.push_back(out.objects[k]);
     for (int i : found.members[k]) out.point_object[static_cast<std::size_t>(i)] = object_ids[k];
   }
+  out.objects = std::move(reported);
   if (print_timing_) {
     const double ids_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

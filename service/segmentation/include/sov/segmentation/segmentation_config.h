@@ -152,6 +152,13 @@ struct ObstacleConfig {
   bool superpixel_refine = true;
   /// An object needs this many points.
   int min_points = 40;
+  /// ... and fills at least this share of its image box with them (each point the fused model's
+  /// 2x2 block): a surface seen is dense where it is, while a few scattered points that a merge,
+  /// a wall's depth fringe or a streak joined span a large box with next to nothing in it (on the
+  /// dev seeds 31-33, 20 false obstacles and walls filled under 0.03 of their box, a median 0.01,
+  /// no true one under 0.04; true objects a median 0.6). head_height_min_fill is the hanging
+  /// objects' stricter bar.
+  float min_fill = 0.03f;
   /// An object at the VOI's far bound is out of it when more than this share of its surface's
   /// points lie past the bound (obstacles.h, mostly_past_far_bound): the points are selected one
   /// by one, so the stereo depth noise of a surface just beyond 5 m leaves a fringe of it inside
@@ -211,6 +218,14 @@ struct ObstacleConfig {
   /// Points within this of a wall's plane are the wall's (wall_planes.h): the strip of a box
   /// standing against it goes with the wall.
   float wall_inlier_m = 0.10f;
+  /// A wall is opaque: a point behind a wall's plane where the camera sees the wall (its viewing
+  /// ray crosses the wall where it stands at least as high as the point) and less
+  /// than this beyond the plane is stereo's depth noise of the wall, no object's (nor a second
+  /// wall's); 0 turns the rule off. A wall seen across the view at 2-4 m in one frame's disparity (the cold
+  /// start) has a fringe of its points 0.1-0.8 m behind its plane, outside wall_inlier_m, which became an
+  /// obstacle inside the wall (on the dev seeds 31-33 of main, 24 of the 73 false obstacles of the
+  /// first four frames: a median 0.32-0.36 m behind, 90 % under 0.84 m).
+  float wall_occluded_depth_m = 1.0f;
   /// A wall plane that reaches the image's left or right side (a point within wall_cut_side_px
   /// of it) is cut by it and goes on out of view: the wall beside the path, seen from its near
   /// end at the image's side to where a box before it or its end hides it, shows 1.0-1.2 m of
@@ -248,6 +263,13 @@ struct ObstacleConfig {
   /// false). Not dynamic_share: a branch entering the view at the image's side is 30 % dynamic
   /// for a few frames (points made anew there).
   float hanging_max_dynamic_share = 0.5f;
+  /// A hanging object of unconfirmed points (more than half of them static with a confidence, the
+  /// frames the fusion tracked them, under this: one frame's disparity, the cold start's) is
+  /// reported only from the second frame its track is seen in: the fused model confirms a point
+  /// over frames, one frame's disparity has streaks and blobs of mismatches hanging in the air
+  /// (on the dev seeds 31-33 of main, 38 of the 54 head-height detections of the first four
+  /// frames were false; 26 of them, and 3 true ones, had no track in the frame before).
+  float unconfirmed_confidence = 2.0f;
   /// An object keeps the previous id most of its points had when at least this share of its
   /// points that were in the previous frame's label image had it (a person's points are mostly
   /// re-created every frame: they carry no label and do not count).
