@@ -1,11 +1,18 @@
 // The classes object_from_points gives (object_properties.h) on constructed segmentation sets: a
 // narrow wall cut by the VOI's boundary or the image's side is a wall, while a strip as narrow in
 // mid-view, a box at the VOI's end, a moving surface and a trunk with its stereo halo are not.
+// The head-height class through the whole obstacle segmentation (obstacles.h): a sign over a crate
+// is a head-height object of its own.
 
 #include "object_properties.h"
 
+#include <algorithm>
+#include <optional>
+#include <utility>
+
 #include <gtest/gtest.h>
 
+#include "obstacles.h"
 #include "synthetic_scene.h"
 #include "u_disparity.h"
 
@@ -90,6 +97,41 @@ TEST(ObjectClasses, ATrunkWithItsSparseHaloAtTheVoisSideIsNoWall) {
   ObstacleConfig any_slice;
   any_slice.wall_cut_min_slice_share = 0.0f;
   EXPECT_EQ(class_of(scene, any_slice, &voi), scene::ObjectClass::kWall);
+}
+
+/// The objects a fresh segmenter finds in the scene, left to right.
+std::vector<scene::SceneObject> objects_of(SyntheticScene& scene) {
+  FrameContext ctx = scene.context();
+  ObstacleSegmenter seg(ObstacleConfig{}, SceneVolume{});
+  IdAllocator ids;
+  std::vector<scene::SceneObject> objects = seg.process(ctx, ids).objects;
+  std::sort(objects.begin(), objects.end(),
+            [](const auto& a, const auto& b) { return a.center[0] < b.center[0]; });
+  return objects;
+}
+
+/// The objects of the scene (occluded) when they are a head-height one and one that is not, in
+/// that order; none otherwise.
+std::optional<std::pair<scene::SceneObject, scene::SceneObject>> hanging_and_standing(SyntheticScene& scene) {
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  if (objects.size() != 2 || objects[0].head_height == objects[1].head_height) return std::nullopt;
+  return objects[0].head_height ? std::pair{objects[0], objects[1]} : std::pair{objects[1], objects[0]};
+}
+
+TEST(HeadHeightObjects, ASignOverACrateIsAHeadHeightObjectOfItsOwn) {
+  // 0.2 m of free air between the crate's top and the sign's lower edge, the sign 0.2 m before
+  // the crate's face: both under the merge gap 2.8 m ahead (0.27 m), but the sign does not sit
+  // on the crate; a cane passes under the sign, not the crate.
+  SyntheticScene scene;
+  scene.add({-0.4f, 0.4f, 0.0f, 1.0f, 3.0f});  // the crate
+  scene.add({-0.5f, 0.5f, 1.2f, 1.6f, 2.8f});  // the sign over it
+  const auto found = hanging_and_standing(scene);
+  ASSERT_TRUE(found.has_value());
+  const auto& [sign, crate] = *found;
+  EXPECT_NEAR(sign.size[0], 1.0, 0.05);
+  EXPECT_NEAR(sign.center[1], SyntheticScene::kCameraHeightM - 1.4, 0.05);
+  EXPECT_NEAR(crate.size[1], 0.85, 0.05);
 }
 
 }  // namespace

@@ -108,17 +108,21 @@ void merge_close_regions(const FrameContext& ctx, const ObstacleConfig& config, 
         if (parent[b] != static_cast<int>(b) || boxes[b].empty()) continue;
         if (wall[a] != wall[b] || (plane[a] != 0 && plane[b] != 0)) continue;
         const Box3 &A = boxes[a], &B = boxes[b];
+        const float z = std::max(0.0f, std::min(A.lo.z(), B.lo.z()));
+        const float gap = config.merge_gap_m + config.merge_gap_per_m * z;
+        float vertical_gap = gap;
         if (regions.region_hanging[a] != regions.region_hanging[b]) {
           // A hanging part joins a standing one only sitting on it (a person's head on the
-          // torso), never beside a taller one (a sign on its pole).
+          // torso): never beside a taller one (a sign on its pole), nor over one with a gap
+          // between them (a sign over a crate: head_height_sit_gap_m).
           const Box3& top = regions.region_hanging[a] != 0 ? A : B;
           const Box3& bottom = regions.region_hanging[a] != 0 ? B : A;
           if (bottom.hi.y() > top.lo.y() + kOnTopTolerance_m) continue;
+          vertical_gap = std::min(gap, config.head_height_sit_gap_m);
         }
-        const float z = std::max(0.0f, std::min(A.lo.z(), B.lo.z()));
-        const float gap = config.merge_gap_m + config.merge_gap_per_m * z;
         bool close = true;
-        for (int k = 0; k < 3 && close; ++k) close = box_gap(A.lo[k], A.hi[k], B.lo[k], B.hi[k]) < gap;
+        for (int k = 0; k < 3 && close; ++k)
+          close = box_gap(A.lo[k], A.hi[k], B.lo[k], B.hi[k]) < (k == 1 ? vertical_gap : gap);
         if (!close) continue;
         parent[b] = static_cast<int>(a);
         regions.region_hanging[a] = regions.region_hanging[a] != 0 && regions.region_hanging[b] != 0;

@@ -174,6 +174,13 @@ struct ObstacleConfig {
   float box_column_reference = 0.9f;
   /// Lower edge above the ground at which a white cane passes under an object.
   float head_height_lower_m = 0.9f;
+  /// A hanging region joins a standing one under it (region_merge.h) only when it sits on it:
+  /// their vertical gap under this (m; a head on its torso, a neck's few centimetres), not the
+  /// general merge gap (0.28 m at 3 m), which joins a sign to the crate or bin under it with free
+  /// air between them and loses the sign as a head-height object (alone, on the dev seeds 31-33:
+  /// one head-height object-frame more on head_height 33; the signs over crates of cluttered 31
+  /// and street 31 were joined to them in the U-disparity, u_disparity.h).
+  float head_height_sit_gap_m = 0.10f;
   /// A head-height object covers at least this share of its image box with its points (each the
   /// fused model's 2x2 block): a sign or a branch is a surface seen whole; the sparse halo of
   /// stereo fattening beside a pole or a person's head, hanging in the air, is not (on seed 11
