@@ -2,7 +2,8 @@
 // narrow wall cut by the VOI's boundary or the image's side is a wall, while a strip as narrow in
 // mid-view, a box at the VOI's end, a moving surface and a trunk with its stereo halo are not.
 // The head-height class through the whole obstacle segmentation (obstacles.h): a sign over a crate
-// is a head-height object of its own.
+// and a sign seen over the crate behind it are head-height objects of their own, a cabinet seen
+// over a box before it is not.
 
 #include "object_properties.h"
 
@@ -132,6 +133,57 @@ TEST(HeadHeightObjects, ASignOverACrateIsAHeadHeightObjectOfItsOwn) {
   EXPECT_NEAR(sign.size[0], 1.0, 0.05);
   EXPECT_NEAR(sign.center[1], SyntheticScene::kCameraHeightM - 1.4, 0.05);
   EXPECT_NEAR(crate.size[1], 0.85, 0.05);
+}
+
+TEST(HeadHeightObjects, ACrateJustBehindASignHoldsNothingUp) {
+  // A crate 0.2 m behind the sign, its top seen just under the sign's lower edge in the image: the
+  // crate's top is within 0.1 m of the lowest points of the sign's cells (the sparse stereo halo
+  // under the sign's edge), but it reaches nowhere near their top: it holds nothing up.
+  SyntheticScene scene;
+  scene.add({-0.5f, 0.5f, 1.3f, 1.7f, 3.0f});      // the sign
+  scene.add({-0.5f, 0.5f, 1.2f, 1.29f, 3.0f}, 7);  // the halo under its lower edge
+  scene.add({-0.4f, 0.4f, 0.0f, 1.12f, 3.2f});     // the crate behind it
+  const auto found = hanging_and_standing(scene);
+  ASSERT_TRUE(found.has_value());
+  const auto& [sign, crate] = *found;
+  EXPECT_NEAR(sign.center[2], 3.0, 0.02);
+  EXPECT_NEAR(sign.size[0], 1.0, 0.05);
+  EXPECT_NEAR(crate.center[2], 3.2, 0.02);
+}
+
+TEST(HeadHeightObjects, ACabinetSeenOverABoxBeforeItStands) {
+  // The cabinet's upper part over the box is seen with a surface as near under it (the box), but
+  // the cabinet is seen down to the ground beside the box, and its cells over the box are held up
+  // from there, one beside the other: one standing object, no head-height piece.
+  SyntheticScene scene;
+  scene.add({-0.6f, 0.6f, 0.0f, 1.9f, 3.6f});   // the cabinet
+  scene.add({-0.3f, 0.3f, 0.0f, 1.05f, 3.3f});  // the box before it
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  ASSERT_FALSE(objects.empty());
+  for (const auto& o : objects) EXPECT_FALSE(o.head_height);
+  const auto cabinet = std::max_element(objects.begin(), objects.end(), [](const auto& a, const auto& b) {
+    return a.size[0] * a.size[1] < b.size[0] * b.size[1];
+  });
+  EXPECT_NEAR(cabinet->size[0], 1.2, 0.06);
+  EXPECT_NEAR(cabinet->size[1], 1.75, 0.06);
+}
+
+TEST(HeadHeightObjects, APersonSeenOverACrateJustBeforeThemIsNotDropped) {
+  // Only the person's upper body is seen, over the crate just before them that hides the rest,
+  // and the crate reaches nowhere near its top; but it moves, and nothing hangs in the air and
+  // moves: its cells stay in the standing layer (with the crate, a merged cluster), not a hanging
+  // piece dropped as the noise of re-created points.
+  SyntheticScene scene;
+  scene.add({-0.25f, 0.25f, 0.0f, 1.75f, 3.15f, true});  // the person
+  scene.add({-0.4f, 0.4f, 0.0f, 1.0f, 3.0f});            // the crate before them
+  scene.occlude();
+  const auto objects = objects_of(scene);
+  const auto tallest = std::max_element(objects.begin(), objects.end(),
+                                        [](const auto& a, const auto& b) { return a.size[1] < b.size[1]; });
+  ASSERT_NE(tallest, objects.end());
+  EXPECT_FALSE(tallest->head_height);
+  EXPECT_NEAR(tallest->center[1] - 0.5 * tallest->size[1], SyntheticScene::kCameraHeightM - 1.75, 0.05);
 }
 
 }  // namespace

@@ -12,7 +12,11 @@ namespace {
 constexpr double kMinDepthM = 0.25;         // nearer points fall in the last disparity bin
 constexpr double kFartherDisparity = 0.85;  // the background is this much farther (disparity ratio)
 constexpr double kSupportDepthM = 0.3;      // standing points this near in depth can hold a cell up
-constexpr float kSupportGapM = 0.10f;       // ... when they reach this near under its lowest point
+// ... when they reach this near under its highest point: the trunk beside its side seen only high
+// up reaches as high as that side; a crate under a sign reaches only to under the sign's lower edge
+// (cluttered dev seed 31: a sign whose lowest points were 0.1 m over the crates under it went to the
+// crates' region in 3 frames).
+constexpr float kSupportGapM = 0.10f;
 // ... and stand in a neighbouring column; a sparse cell (its points fill less than
 // head_height_min_fill of its column's pixels between its highest and lowest point) also when
 // they stand this near in the image's columns: stereo fattening leaves a halo of points at a
@@ -127,6 +131,7 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   top_.assign(cells, -1.0f);
   v_lo_.assign(cells, std::numeric_limits<int>::max());
   v_hi_.assign(cells, -1);
+  moving_.assign(cells, 0);
   auto* count = count_.ptr<int>();
   auto* standing = standing_.ptr<int>();
   for (std::size_t i = 0; i < n; ++i) {
@@ -134,6 +139,7 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
     const int k = cell_[i] - r0 * cols;
     cell_[i] = k;
     ++count[k];
+    moving_[static_cast<std::size_t>(k)] += pts[i].dynamic ? 1 : 0;
     if (!have_height || ctx.height[i] < config.head_height_lower_m) ++standing[k];
     v_lo_[static_cast<std::size_t>(k)] = std::min(v_lo_[static_cast<std::size_t>(k)], pts[i].pixel.y);
     v_hi_[static_cast<std::size_t>(k)] = std::max(v_hi_[static_cast<std::size_t>(k)], pts[i].pixel.y);
@@ -152,17 +158,44 @@ UDisparityRegions UDisparity::segment(const FrameContext& ctx, const std::vector
   // neighbouring disparity bin is the trunk's).
   const int min_cell = std::max(1, config.min_cell_points);
   std::vector<std::uint8_t> hanging(static_cast<std::size_t>(rows * cols), 0);
-  std::vector<std::uint8_t> held_up(static_cast<std::size_t>(rows * cols), 0);  // by a standing cell
+  std::vector<int> held_up(static_cast<std::size_t>(rows * cols), 0);  // by a standing cell
+  std::vector<int> hidden;  // cells whose lowest point has something as near right under it
   for (int k = 0; k < rows * cols; ++k) {
     if (count[k] < min_cell || standing[k] != 0) continue;
     const int low = lowest_[static_cast<std::size_t>(k)];
-    if (low < 0 || !free_below(ctx, pts[static_cast<std::size_t>(low)])) continue;
-    const float min_top = ctx.height[static_cast<std::size_t>(low)] - kSupportGapM;
+    if (low < 0) continue;
+    const bool free = free_below(ctx, pts[static_cast<std::size_t>(low)]);
+    if (!free && !have_height) continue;
+    const float min_top = top_[static_cast<std::size_t>(k)] - kSupportGapM;
     const auto kk = static_cast<std::size_t>(k);
     const double fill = kBlockPixels * count[k] / (cpb * (v_hi_[kk] - v_lo_[kk] + 2.0));
     const int reach = fill < config.head_height_min_fill ? std::max(1, kHaloColumnsPx / cpb) : 1;
-    hanging[kk] = !supported(k / cols, k % cols, min_top, r0, bin_px, fb, rows, cols, reach, standing);
-    held_up[kk] = hanging[kk] == 0 ? 1 : 0;
+    held_up[kk] = supported(k / cols, k % cols, min_top, r0, bin_px, fb, rows, cols, reach, standing) ? 1 : 0;
+    hanging[kk] = free && held_up[kk] == 0 ? 1 : 0;
+    // Nothing hangs in the air and moves (hanging_max_dynamic_share): a moving thing seen over what
+    // hides its lower part (a person behind a crate) stands behind it, in the standing layer.
+    const bool moves = moving_[kk] > config.hanging_max_dynamic_share * count[k];
+    if (!free && held_up[kk] == 0 && !moves) hidden.push_back(k);
+  }
+  // A hidden cell (its lower part hidden by something as near under it in the image) is the
+  // standing layer's when a held-up cell beside it reaches up to it, cell by cell (a wall's upper
+  // part seen over a box before it, held up where the wall is seen down to the ground); else it
+  // hangs: the end of a sign seen over the top of a crate or a bin under it, which the standing
+  // layer would join to that crate.
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int& k : hidden) {
+      if (k < 0) continue;
+      const auto kk = static_cast<std::size_t>(k);
+      const float min_top = top_[kk] - kSupportGapM;
+      if (!supported(k / cols, k % cols, min_top, r0, bin_px, fb, rows, cols, 1, held_up.data())) continue;
+      held_up[kk] = 1;
+      k = -1;
+      grew = true;
+    }
+  }
+  for (int k : hidden) {
+    if (k >= 0) hanging[static_cast<std::size_t>(k)] = 1;
   }
   int offset = 0;
   out.region_hanging.clear();

@@ -6,10 +6,14 @@
 // f b / forward), so a vertical pole is one column whatever the head's pitch and roll. Cells whose
 // points all hang above head_height_lower_m (signs, branches) with the background farther under
 // them in the image form a layer of their own, so a hanging object never joins the pole or wall it hangs
-// from. A hanging cell next to a standing cell of its depth that reaches up to it is the standing
-// object's: in the neighbouring column, or within 12 px when the cell is sparse (the halo that
-// stereo fattening leaves beside a trunk against a far background; a branch is a surface seen
-// whole and stays hanging).
+// from. A hanging cell next to a standing cell of its depth that reaches up to its top is the
+// standing object's: in the neighbouring column, or within 12 px when the cell is sparse (the halo
+// that stereo fattening leaves beside a trunk against a far background; a branch is a surface seen
+// whole and stays hanging). A cell with only such points but something as near right under it in
+// the image (its lower part hidden) is the standing layer's when it is held up so, by a standing
+// cell or by a hidden cell held up beside it (a wall's or a cabinet's upper part seen over a box
+// before it), or when it mostly moves (a person behind a crate); else it hangs (a sign's end seen
+// over the crate just behind or under it).
 
 #include <cstdint>
 #include <vector>
@@ -52,6 +56,7 @@ class UDisparity {
   std::vector<int> lowest_;       ///< per cell: its lowest point, -1 none
   std::vector<float> top_;        ///< per cell: its highest point's height, -1 none
   std::vector<int> v_lo_, v_hi_;  ///< per cell: its points' highest and lowest image row
+  std::vector<int> moving_;       ///< per cell: its dynamic points
   cv::Mat count_, standing_, occupied_, labels_;
 };
 
