@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -364,6 +365,86 @@ TEST(NegativeObstacles, HoleMissingFromOneFrameIsStillConfirmed) {
   const std::vector<Pit> hole{{3.0, 3.6, -0.3, 0.3, 0.8}};
   // Seen in frames 0, 2 and 3: confirmed in frame 3.
   EXPECT_EQ(reported_counts({hole, {}, hole, hole, hole}), (std::vector<std::size_t>{0, 0, 0, 1, 1}));
+}
+
+TEST(NegativeObstacles, TheDepthTestFollowsWhatAHoleCanShowAtRange) {
+  // From 1.6 m a hole 0.5 m long shows 0.2 m of its far wall 4 m away, 0.16 m 5 m away.
+  const NegativeConfig c;
+  EXPECT_NEAR(possible_from_m(c, 1.6f), 4.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(deep_below_m(c, 1.6f, 2.0f), c.below_m);
+  EXPECT_FLOAT_EQ(deep_below_m(c, 1.6f, 4.0f), c.below_m);
+  EXPECT_NEAR(deep_below_m(c, 1.6f, 5.0f), 0.16f, 1e-5f);
+}
+
+/// The one candidate of `pits` seen from the foot point, or nullopt.
+std::optional<NegativeCandidate> only_candidate(const std::vector<Pit>& pits) {
+  const Rig rig;
+  std::vector<NegativeCandidate> c =
+      find_negative_candidates(rig.render(pits, 0), rig.geometry, rig.ground(), {}, {});
+  if (c.size() != 1) return std::nullopt;
+  return std::move(c.front());
+}
+
+// A deep hole 4.4 m ahead: 0.4 m long its far wall shows 0.15 m down (0.4 * 1.6 / 4.4), 0.6 m long
+// 0.22 m.
+const Pit kFarShortHole{4.4, 4.8, -0.4, 0.4, 1.0}, kFarLongHole{4.4, 5.0, -0.4, 0.4, 1.0};
+
+TEST(NegativeObstacles, AFarHoleThatShowsLessThanBelowMIsPossible) {
+  const auto possible = only_candidate({kFarShortHole});
+  ASSERT_TRUE(possible.has_value());
+  EXPECT_FALSE(possible->deep);
+  const auto deep = only_candidate({kFarLongHole});
+  ASSERT_TRUE(deep.has_value());
+  EXPECT_TRUE(deep->deep);
+  // Nearer than possible_from_m the same shallow reading is a shallow pit: nothing.
+  EXPECT_FALSE(only_candidate({{2.5, 3.1, -0.4, 0.4, 0.15}}).has_value());
+}
+
+TEST(NegativeObstacles, APossibleHoleIsATentativeBlockerButNoObject) {
+  const std::vector<NegativeResult> frames = run({kFarShortHole}, 6, 0.0);
+  for (const NegativeResult& r : frames) {
+    EXPECT_TRUE(r.objects.empty());
+    EXPECT_TRUE(r.blockers.empty());
+    EXPECT_FALSE(r.tentative_blockers.empty());
+  }
+}
+
+TEST(NegativeObstacles, AShallowPitWalkedTowardsFromRangeIsNeverReported) {
+  // 0.15 m deep, 0.6 m long: possible while far, shallow once near; never deep.
+  for (const NegativeResult& r : run({{4.6, 5.2, -0.4, 0.4, 0.15}}, 20, 0.15)) EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(NegativeObstacles, FramesAHoleWasPossibleInConfirmItWhenItIsFirstSeenDeep) {
+  // Possible in two frames running, deep in the third: reported at once.
+  EXPECT_EQ(reported_counts({{kFarShortHole}, {kFarShortHole}, {kFarLongHole}, {kFarLongHole}}),
+            (std::vector<std::size_t>{0, 0, 1, 1}));
+  // Possible sightings with gaps, deep once: a patch read too low now and then, never reported.
+  EXPECT_EQ(reported_counts({{kFarShortHole}, {}, {kFarLongHole}, {}, {kFarShortHole}, {}}),
+            std::vector<std::size_t>(6, 0));
+  // Seen possible only, however long: never reported.
+  EXPECT_EQ(reported_counts(std::vector<std::vector<Pit>>(6, {kFarShortHole})),
+            std::vector<std::size_t>(6, 0));
+}
+
+TEST(NegativeObstacles, AHoleWalkedTowardsFromRangeIsReportedWhenFirstSeenDeep) {
+  // 0.5 m long: its far wall shows below_m from 4 m (0.5 * 1.6 / 0.2), its depth test passes from
+  // about 4.1 m (deep_below_m at its near rim, the stereo of the synthetic scene exact). Walked
+  // towards from 5 m at 0.1 m a frame it has been possible for frames by then: reported in the
+  // first frame it is deep.
+  const Pit hole{5.0, 5.5, -0.4, 0.4, 1.0};
+  const std::vector<NegativeResult> frames = run({hole}, 16, 0.1);
+  const Rig rig;
+  int first_deep = -1, first_reported = -1;
+  for (int k = 0; k < 16; ++k) {
+    const GroundModel g = rig.ground();
+    if (first_reported < 0 && !frames[k].objects.empty()) first_reported = k;
+    if (first_deep < 0) {
+      const auto c = find_negative_candidates(rig.render({hole}, k * 0.1), rig.geometry, g, {}, {});
+      if (std::any_of(c.begin(), c.end(), [](const NegativeCandidate& x) { return x.deep; })) first_deep = k;
+    }
+  }
+  ASSERT_GE(first_deep, 3);  // possible before
+  EXPECT_EQ(first_reported, first_deep);
 }
 
 TEST(NegativeObstacles, TwoHolesApartAreTwoObjects) {

@@ -39,6 +39,7 @@ void merge_into(NegativeCandidate& a, NegativeCandidate&& b) {
            std::max(a.box.l1, b.box.l1)};
   a.lo = a.lo.cwiseMin(b.lo), a.hi = a.hi.cwiseMax(b.hi);
   a.nearest_m = std::min(a.nearest_m, b.nearest_m);
+  a.deep = a.deep || b.deep;
   a.u0 = std::min(a.u0, b.u0), a.v0 = std::min(a.v0, b.v0), a.u1 = std::max(a.u1, b.u1),
   a.v1 = std::max(a.v1, b.v1);
   a.pixels.insert(a.pixels.end(), b.pixels.begin(), b.pixels.end());
@@ -89,6 +90,15 @@ Projected project_points(const std::vector<Eigen::Vector3f>& pts, const pipeline
   return out;
 }
 
+float possible_from_m(const NegativeConfig& config, float camera_height_m) {
+  return config.below_m > 0 ? config.possible_hole_width_m * camera_height_m / config.below_m : 0.0f;
+}
+
+float deep_below_m(const NegativeConfig& config, float camera_height_m, float range_m) {
+  const float limit = range_m > 0 ? config.possible_hole_width_m * camera_height_m / range_m : config.below_m;
+  return std::min(config.below_m, limit);
+}
+
 float GroundBox::gap(const GroundBox& o) const {
   const float gf = std::max({0.0f, o.f0 - f1, f0 - o.f1}), gl = std::max({0.0f, o.l0 - l1, l0 - o.l1});
   return std::max(gf, gl);
@@ -120,11 +130,14 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   // in the same cells.
   std::vector<Sample> samples;
   cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1),
-          shallow = cv::Mat::zeros(nf, nl, CV_32SC1);
+          shallow = cv::Mat::zeros(nf, nl, CV_32SC1), possible = cv::Mat::zeros(nf, nl, CV_32SC1);
   // The sampled grid's points standing above the ground (occluders), and the samples' depths.
   const int grid_rows = (disparity.rows + step - 1) / step, grid_cols = (disparity.cols + step - 1) / step;
   cv::Mat occluder = cv::Mat::zeros(grid_rows, grid_cols, CV_8UC1);
-  std::vector<bool> is_deep;
+  // Per sample: 2 deep (more than below_m under), 1 possible (more than possible_below_m under,
+  // where the geometry lets no hole show below_m), 0 shallower.
+  std::vector<std::uint8_t> level;
+  const float possible_from = possible_from_m(config, cam_h);
   auto cell_of = [&](float f, float l, int* cf, int* cl) {
     if (f < 0 || f >= voi.forward_m || std::abs(l) >= voi.half_width_m) return false;
     *cf = std::min(nf - 1, static_cast<int>(f / config.cell_m));
@@ -143,16 +156,26 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
                               z);
       const float h = up.dot(X) + cam_h;
       if (h > config.occluder_height_m) occluder.at<std::uint8_t>(v / step, u / step) = 255;
+      // Under the plane: where the line of sight crosses it (P'), and how deep the sample is for
+      // that range (2 deep, 1 possible, 0 shallower).
+      Eigen::Vector3f P = X;
+      float f = 0, l = 0;
+      int lvl = -1;
+      if (h < -config.extent_below_m) {
+        P = X * (cam_h / (cam_h - h));
+        f = fwd.dot(P), l = right.dot(P);
+        const float range = std::hypot(f, l);
+        lvl = h < -deep_below_m(config, cam_h, range)                  ? 2
+              : h < -config.possible_below_m && range >= possible_from ? 1
+                                                                       : 0;
+      }
       int cf = 0, cl = 0;
-      if (std::abs(h) <= config.below_m && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
+      if (std::abs(h) <= config.below_m && lvl != 2 && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
         ++seen_ground.at<int>(cf, cl);
       }
-      if (h >= -config.extent_below_m) continue;
-      const Eigen::Vector3f P = X * (cam_h / (cam_h - h));
-      const float f = fwd.dot(P), l = right.dot(P);
-      if (!cell_of(f, l, &cf, &cl)) continue;
+      if (lvl < 0 || !cell_of(f, l, &cf, &cl)) continue;
       samples.push_back({{u, v}, P, f, l, cf * nl + cl});
-      is_deep.push_back(h < -config.below_m);
+      level.push_back(static_cast<std::uint8_t>(lvl));
     }
   }
   // Samples under the plane near an occluder in the image are no evidence of a hole: the
@@ -167,19 +190,25 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     if (margin > 0 && occluder.at<std::uint8_t>(s.px.y / step, s.px.x / step) != 0) continue;
-    ++(is_deep[i] ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
+    ++(level[i] == 2 ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
+    if (level[i] == 1) ++possible.at<int>(s.cell / nl, s.cell % nl);
     samples[n_kept++] = s;
   }
   samples.resize(n_kept);
   if (samples.empty()) return out;
 
+  // A cell is a hazard (255) by its deep samples, or a possible one (128) by its deep and
+  // possible ones together: the same count and share tests.
   cv::Mat occupied = cv::Mat::zeros(nf, nl, CV_8UC1);
+  auto passes = [&](int under, int ground_seen) {
+    return under >= std::max(1, config.min_cell_pixels) &&
+           static_cast<float>(under) >= config.min_deep_share * static_cast<float>(under + ground_seen);
+  };
   for (int i = 0; i < nf * nl; ++i) {
     const int deep = counts.at<int>(i), ground_seen = seen_ground.at<int>(i);
-    const bool hazard =
-        deep >= std::max(1, config.min_cell_pixels) &&
-        static_cast<float>(deep) >= config.min_deep_share * static_cast<float>(deep + ground_seen);
-    occupied.at<std::uint8_t>(i) = hazard ? 255 : 0;
+    occupied.at<std::uint8_t>(i) = passes(deep, ground_seen)                         ? 255
+                                   : passes(deep + possible.at<int>(i), ground_seen) ? 128
+                                                                                     : 0;
   }
   cv::Mat regions, stats, centroids;
   const int n = cv::connectedComponentsWithStats(occupied, regions, stats, centroids, 8, CV_32S);
@@ -203,6 +232,12 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       }
     }
   }
+  // The regions' deep cells: a region with min_region_cells of them is a deep candidate, one with
+  // that many cells in all a possible one.
+  std::vector<int> deep_cells(n, 0);
+  for (int i = 0; i < nf * nl; ++i) {
+    if (occupied.at<std::uint8_t>(i) == 255) ++deep_cells[regions.at<int>(i)];
+  }
   std::vector<int> keep(n, -1);  // region -> candidate index
   for (int r = 1; r < n; ++r) {
     if (stats.at<int>(r, cv::CC_STAT_AREA) < config.min_region_cells) continue;
@@ -215,6 +250,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
     c.nearest_m = std::numeric_limits<float>::max();
     c.u0 = c.v0 = std::numeric_limits<int>::max();
     c.u1 = c.v1 = -1;
+    c.deep = deep_cells[r] >= config.min_region_cells;
     out.push_back(std::move(c));
   }
   if (out.empty()) return out;
@@ -359,6 +395,8 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     }
     const NegativeCandidate& c = merged[seen[t]];
     ++track.hits;
+    track.deep_hits += c.deep ? 1 : 0;
+    track.run = track.missed == 0 ? track.run + 1 : 1;
     track.missed = track.leaving = 0;
     const GroundModel& g = *ctx.ground;
     track.corners[0] = on_ground(g, c.box.f0, c.box.l0), track.corners[1] = on_ground(g, c.box.f0, c.box.l1);
@@ -371,7 +409,14 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     for (const Eigen::Vector3f& X : hidden) {
       if (fwd.dot(X) > -config_.keep_behind_m) track.pts.push_back(X);
     }
-    if (track.id == 0 && track.hits >= config_.confirm_frames) track.id = ids.next();
+    // Confirmed when seen deep in confirm_frames frames, or in the last confirm_frames frames
+    // running and deep in one of them: the frames a hole was only possible in (seen from range)
+    // count when they run on unbroken, as a hole's do while the wearer nears it; a patch of
+    // ground read too low now and then (a far corner of the VOI) breaks off.
+    if (track.id == 0 && (track.deep_hits >= config_.confirm_frames ||
+                          (track.deep_hits > 0 && track.run >= config_.confirm_frames))) {
+      track.id = ids.next();
+    }
     if (track.id == 0)
       out.tentative_blockers.insert(out.tentative_blockers.end(), c.pts.begin(), c.pts.end());
     if (track.id != 0) {

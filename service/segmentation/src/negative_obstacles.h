@@ -59,11 +59,25 @@ Projected project_points(const std::vector<Eigen::Vector3f>& pts, const pipeline
 /// is within reach_m of it.
 bool covers_foot_point(const std::vector<Eigen::Vector3f>& pts, const GroundModel& g, float reach_m);
 
+/// The range on the ground (m from the foot point) beyond which the line of sight over a hole's
+/// near rim, camera_height_m up, meets its far wall less than below_m down when the hole is
+/// possible_hole_width_m long: there a reading between possible_below_m and below_m under the
+/// plane may be such a hole (NegativeConfig::possible_below_m).
+float possible_from_m(const NegativeConfig& config, float camera_height_m);
+
+/// The depth under the plane (m) that makes a sample whose line of sight crosses the plane
+/// range_m from the foot point deep: below_m, or less where the geometry lets a hole
+/// possible_hole_width_m long show no more (possible_hole_width_m * camera_height_m / range_m).
+float deep_below_m(const NegativeConfig& config, float camera_height_m, float range_m);
+
 /// \brief One hazard region of a frame, before validation.
 struct NegativeCandidate {
   GroundBox box;
   Eigen::Vector3f lo, hi;  ///< camera-axis box of the crossing points P'
   float nearest_m = 0;     ///< distance from the camera to the nearest P'
+  /// Deep (min_region_cells cells deeper than below_m), or only possible: under the plane by more
+  /// than possible_below_m where a hole could not show below_m (possible_from_m).
+  bool deep = true;
   int u0 = 0, v0 = 0, u1 = 0, v1 = 0;
   std::vector<cv::Point2i> pixels;   ///< sampled pixels (top-left of their pixel_step block)
   std::vector<Eigen::Vector3f> pts;  ///< their P' (only for the deep ones)
@@ -88,10 +102,12 @@ class NegativeDetector {
     /// and those of earlier ones that have since left the image (the part of a hole under its
     /// bottom edge, which the wearer is about to step into).
     std::vector<Eigen::Vector3f> pts;
-    int hits = 0;     ///< frames seen
-    int missed = 0;   ///< consecutive frames unseen while in view
-    int leaving = 0;  ///< consecutive frames unseen while leaving the view
-    int id = 0;       ///< 0 until confirmed
+    int hits = 0;       ///< frames seen, deep or possible
+    int deep_hits = 0;  ///< ... and deep
+    int run = 0;        ///< frames seen in a row, up to the last
+    int missed = 0;     ///< consecutive frames unseen while in view
+    int leaving = 0;    ///< consecutive frames unseen while leaving the view
+    int id = 0;         ///< 0 until confirmed
   };
   /// Moves the tracks into this frame.
   void predict(const FrameContext& ctx);

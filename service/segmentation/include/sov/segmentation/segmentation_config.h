@@ -91,7 +91,24 @@ struct NegativeConfig {
   float min_deep_share = 0.5f;
   /// A candidate region needs this many cells.
   int min_region_cells = 3;
-  /// Frames a candidate must be seen in before it is reported ...
+  /// A hole seen from range shows only the top of its far wall: the line of sight over its near
+  /// rim meets the far wall length * camera height / range down (a 0.5 m hole 4-5 m ahead from
+  /// 1.6 m: 0.20-0.16 m). Beyond the range where a hole possible_hole_width_m long shows below_m
+  /// (possible_from_m: 4 m from 1.6 m), ground more than possible_below_m under the plane is a
+  /// possible hole: tracked like a deep one, but reported only once it is seen deep (as the
+  /// wearer nears it), with the frames it was possible in counting towards its confirmation, and
+  /// a free-space blocker before (tentative_blockers). possible_below_m is below_m less about
+  /// twice the error of a ground point's height there: a 0.25 px disparity error is 5 cm of depth
+  /// at 4.5 m (z^2 / (f b), f b = 105 px m), 2 cm of height along the ray; the plane's angle error
+  /// (0.2-0.8 deg mean on the development seeds) 2-6 cm more. The development seeds' 0.5-0.6 m
+  /// holes 4.3-5 m ahead read 0.13-0.20 m down.
+  float possible_below_m = 0.12f;
+  /// The shortest hole (along the line of sight) the range rules are for: a foot's length and
+  /// more (potholes, missing covers). Beyond possible_from_m a sample is also deep when it lies
+  /// more than this * camera height / range under the plane (deep_below_m): all such a hole shows.
+  float possible_hole_width_m = 0.5f;
+  /// Frames a candidate must be seen deep in before it is reported (or seen in a row, deep in one
+  /// of them: negative_obstacles.cpp) ...
   int confirm_frames = 3;
   /// ... with gaps of at most this many frames between them: a hole seen at the edge of the image
   /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
