@@ -171,6 +171,41 @@ std::pair<int, int> paint_box(cv::Mat& disp, const Rig& rig, double f, double l0
   return {u0, u1};
 }
 
+/// Moves every third sampled pixel (pixel_step 4) of `disp` lying more than 0.1 m under the
+/// plane along its line of sight to `depth_m` under it: the noisy tail of a pit floor's reading.
+void read_every_third_at(cv::Mat& disp, const Rig& rig, double depth_m) {
+  const pipeline::RectifiedGeometry& g = rig.geometry;
+  const GroundModel ground = rig.ground();
+  const double fb = g.f_px * g.baseline_m;
+  for (int v = 0; v < disp.rows; v += 4) {
+    for (int u = 0; u < disp.cols; u += 4) {
+      float& d = disp.at<float>(v, u);
+      if (!(d > 0) || (u / 4 + v / 4) % 3 != 0) continue;
+      const Eigen::Vector3d ray((u + 0.5 - g.cx) / g.f_px, (v + 0.5 - g.cy) / g.f_px, 1);
+      const double z = fb / d, h = ground.up.dot(ray * z) + ground.d;
+      if (h < -0.1) d = static_cast<float>(fb / (-(ground.d + depth_m) / ground.up.dot(ray)));
+    }
+  }
+}
+
+TEST(NegativeObstacles, APitFloorJustShallowerThanBelowMWithANoisyTailIsNoHole) {
+  // 0.185 m deep 2.2 m ahead: the rim hides the first 0.25 m of its floor, so the cells the
+  // floor's lines of sight cross there see no ground. A third of its samples reading 0.23 m is
+  // noise on a shallow pit; two thirds reading 0.23 m (one 0.185 m) a pit deeper than below_m.
+  const Rig rig;
+  const Pit pothole{2.2, 2.8, -0.4, 0.4, 0.185};
+  cv::Mat shallow = rig.render({pothole}, 0);
+  read_every_third_at(shallow, rig, 0.23);
+  // At most possible (a tentative blocker), never deep.
+  for (const NegativeCandidate& c : find_negative_candidates(shallow, rig.geometry, rig.ground(), {}, {}))
+    EXPECT_FALSE(c.deep);
+  cv::Mat deep = rig.render({{2.2, 2.8, -0.4, 0.4, 0.23}}, 0);
+  read_every_third_at(deep, rig, 0.185);
+  const std::vector<NegativeCandidate> c = find_negative_candidates(deep, rig.geometry, rig.ground(), {}, {});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_TRUE(c[0].deep);
+}
+
 TEST(NegativeObstacles, DeepPixelsBesideAnObstacleAreNoHole) {
   // A box 3.5 m ahead; the 20 columns of ground right of it read 0.7 of their disparity (the
   // matching's spread across its edge), which puts them far under the plane. Beside the box they

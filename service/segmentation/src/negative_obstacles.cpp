@@ -130,7 +130,8 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   // in the same cells.
   std::vector<Sample> samples;
   cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1),
-          shallow = cv::Mat::zeros(nf, nl, CV_32SC1), possible = cv::Mat::zeros(nf, nl, CV_32SC1);
+          shallow = cv::Mat::zeros(nf, nl, CV_32SC1), possible = cv::Mat::zeros(nf, nl, CV_32SC1),
+          shallow_near = cv::Mat::zeros(nf, nl, CV_32SC1);
   // The sampled grid's points standing above the ground (occluders), and the samples' depths.
   const int grid_rows = (disparity.rows + step - 1) / step, grid_cols = (disparity.cols + step - 1) / step;
   cv::Mat occluder = cv::Mat::zeros(grid_rows, grid_cols, CV_8UC1);
@@ -192,13 +193,24 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
     if (margin > 0 && occluder.at<std::uint8_t>(s.px.y / step, s.px.x / step) != 0) continue;
     ++(level[i] == 2 ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
     if (level[i] == 1) ++possible.at<int>(s.cell / nl, s.cell % nl);
+    if (level[i] == 0 && std::hypot(s.forward, s.lateral) < possible_from) {
+      ++shallow_near.at<int>(s.cell / nl, s.cell % nl);
+    }
     samples[n_kept++] = s;
   }
   samples.resize(n_kept);
   if (samples.empty()) return out;
 
   // A cell is a hazard (255) by its deep samples, or a possible one (128) by its deep and
-  // possible ones together: the same count and share tests.
+  // possible ones together, against the ground seen there. Nearer than possible_from a hole
+  // shows its depth, and a hazard cell's shallower samples under the plane count against its
+  // deep ones too (most of the lines of sight crossing there must be deep); a cell whose deep
+  // samples are only the tail is a possible one. The floor of a pothole just shallower than
+  // below_m hides its near part behind the near rim, so the cells there see no ground at all,
+  // only the floor's crossings, whose noisy tail passes below_m: a 0.187 m pothole 2.2-2.7 m
+  // ahead on development seed 31 of street, under a plane 0.8 deg off, read 0.20-0.25 m in 5-16
+  // of the 20-30 crossings of each cell (1-3 ground), and was confirmed; the 0.214 m one of seed
+  // 33 of holes_and_dropoffs keeps enough hazard cells.
   cv::Mat occupied = cv::Mat::zeros(nf, nl, CV_8UC1);
   auto passes = [&](int under, int ground_seen) {
     return under >= std::max(1, config.min_cell_pixels) &&
@@ -206,9 +218,9 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   };
   for (int i = 0; i < nf * nl; ++i) {
     const int deep = counts.at<int>(i), ground_seen = seen_ground.at<int>(i);
-    occupied.at<std::uint8_t>(i) = passes(deep, ground_seen)                         ? 255
-                                   : passes(deep + possible.at<int>(i), ground_seen) ? 128
-                                                                                     : 0;
+    occupied.at<std::uint8_t>(i) = passes(deep, ground_seen + shallow_near.at<int>(i)) ? 255
+                                   : passes(deep + possible.at<int>(i), ground_seen)   ? 128
+                                                                                       : 0;
   }
   cv::Mat regions, stats, centroids;
   const int n = cv::connectedComponentsWithStats(occupied, regions, stats, centroids, 8, CV_32S);
