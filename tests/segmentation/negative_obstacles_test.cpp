@@ -450,15 +450,20 @@ TEST(NegativeObstacles, AShallowPitWalkedTowardsFromRangeIsNeverReported) {
 }
 
 TEST(NegativeObstacles, FramesAHoleWasPossibleInConfirmItWhenItIsFirstSeenDeep) {
-  // Possible in two frames running, deep in the third: reported at once.
-  EXPECT_EQ(reported_counts({{kFarShortHole}, {kFarShortHole}, {kFarLongHole}, {kFarLongHole}}),
-            (std::vector<std::size_t>{0, 0, 1, 1}));
+  ASSERT_EQ(NegativeConfig{}.confirm_run_frames, 6);
+  const std::vector<Pit> possible{kFarShortHole}, deep{kFarLongHole};
+  // Possible in five frames running, deep in the sixth: reported at once.
+  EXPECT_EQ(reported_counts({possible, possible, possible, possible, possible, deep, deep}),
+            (std::vector<std::size_t>{0, 0, 0, 0, 0, 1, 1}));
+  // Deep twice, then possible in the third frame running (a hole passing under the image's
+  // bottom edge leaves the top of its far wall): reported in the third.
+  EXPECT_EQ(reported_counts({deep, deep, possible, possible}), (std::vector<std::size_t>{0, 0, 1, 1}));
+  // A short run with one deep frame (stereo flicker beside an obstacle far ahead): not reported.
+  EXPECT_EQ(reported_counts({possible, deep, possible, {}, {}, {}}), std::vector<std::size_t>(6, 0));
   // Possible sightings with gaps, deep once: a patch read too low now and then, never reported.
-  EXPECT_EQ(reported_counts({{kFarShortHole}, {}, {kFarLongHole}, {}, {kFarShortHole}, {}}),
-            std::vector<std::size_t>(6, 0));
+  EXPECT_EQ(reported_counts({possible, {}, deep, {}, possible, {}}), std::vector<std::size_t>(6, 0));
   // Seen possible only, however long: never reported.
-  EXPECT_EQ(reported_counts(std::vector<std::vector<Pit>>(6, {kFarShortHole})),
-            std::vector<std::size_t>(6, 0));
+  EXPECT_EQ(reported_counts(std::vector<std::vector<Pit>>(8, possible)), std::vector<std::size_t>(8, 0));
 }
 
 TEST(NegativeObstacles, AHoleWalkedTowardsFromRangeIsReportedWhenFirstSeenDeep) {
@@ -478,7 +483,7 @@ TEST(NegativeObstacles, AHoleWalkedTowardsFromRangeIsReportedWhenFirstSeenDeep) 
       if (std::any_of(c.begin(), c.end(), [](const NegativeCandidate& x) { return x.deep; })) first_deep = k;
     }
   }
-  ASSERT_GE(first_deep, 3);  // possible before
+  ASSERT_GE(first_deep, NegativeConfig{}.confirm_run_frames - 1);  // possible in the frames before
   EXPECT_EQ(first_reported, first_deep);
 }
 

@@ -421,12 +421,14 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     for (const Eigen::Vector3f& X : hidden) {
       if (fwd.dot(X) > -config_.keep_behind_m) track.pts.push_back(X);
     }
-    // Confirmed when seen deep in confirm_frames frames, or in the last confirm_frames frames
-    // running and deep in one of them: the frames a hole was only possible in (seen from range)
-    // count when they run on unbroken, as a hole's do while the wearer nears it; a patch of
-    // ground read too low now and then (a far corner of the VOI) breaks off.
-    if (track.id == 0 && (track.deep_hits >= config_.confirm_frames ||
-                          (track.deep_hits > 0 && track.run >= config_.confirm_frames))) {
+    // Confirmed when seen deep in confirm_frames frames; or seen in the last confirm_frames
+    // frames running, deep in two of its frames; or in the last confirm_run_frames running, deep
+    // in one. The frames a hole was only possible in (seen from range, or passing under the
+    // image's bottom edge) count when they run on unbroken, as a hole's do while the wearer nears
+    // it; a patch of ground read too low now and then breaks off.
+    const bool run_confirms = (track.run >= config_.confirm_frames && track.deep_hits >= 2) ||
+                              (track.run >= config_.confirm_run_frames && track.deep_hits >= 1);
+    if (track.id == 0 && (track.deep_hits >= config_.confirm_frames || run_confirms)) {
       track.id = ids.next();
     }
     if (track.id == 0)

@@ -107,9 +107,13 @@ struct NegativeConfig {
   /// more (potholes, missing covers). Beyond possible_from_m a sample is also deep when it lies
   /// more than this * camera height / range under the plane (deep_below_m): all such a hole shows.
   float possible_hole_width_m = 0.5f;
-  /// Frames a candidate must be seen deep in before it is reported (or seen in a row, deep in one
-  /// of them: negative_obstacles.cpp) ...
+  /// Frames a candidate must be seen deep in before it is reported; or seen in as many frames in
+  /// a row, deep in two; or in confirm_run_frames in a row, deep in one (negative_obstacles.cpp) ...
   int confirm_frames = 3;
+  /// The development seeds' 0.5-0.6 m holes approached from 5 m were possible in 6-11 frames in a
+  /// row before they were first deep; stereo flicker 4.5-5 m ahead beside boxes (seed 31 of
+  /// boxes_and_poles) ran 3-4 frames with one of them deep.
+  int confirm_run_frames = 6;
   /// ... with gaps of at most this many frames between them: a hole seen at the edge of the image
   /// or only just deeper than below_m flickers in and out of the candidates; a stereo outlier does
   /// not come back at the same place. A 0.6 m hole 4-4.5 m ahead shows its far wall down to only
