@@ -40,6 +40,7 @@ void merge_into(NegativeCandidate& a, NegativeCandidate&& b) {
   a.lo = a.lo.cwiseMin(b.lo), a.hi = a.hi.cwiseMax(b.hi);
   a.nearest_m = std::min(a.nearest_m, b.nearest_m);
   a.deep = a.deep || b.deep;
+  a.deep_below = a.deep_below || b.deep_below;
   a.u0 = std::min(a.u0, b.u0), a.v0 = std::min(a.v0, b.v0), a.u1 = std::max(a.u1, b.u1),
   a.v1 = std::max(a.v1, b.v1);
   a.pixels.insert(a.pixels.end(), b.pixels.begin(), b.pixels.end());
@@ -131,7 +132,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   std::vector<Sample> samples;
   cv::Mat counts = cv::Mat::zeros(nf, nl, CV_32SC1), seen_ground = cv::Mat::zeros(nf, nl, CV_32SC1),
           shallow = cv::Mat::zeros(nf, nl, CV_32SC1), possible = cv::Mat::zeros(nf, nl, CV_32SC1),
-          shallow_near = cv::Mat::zeros(nf, nl, CV_32SC1);
+          shallow_near = cv::Mat::zeros(nf, nl, CV_32SC1), below = cv::Mat::zeros(nf, nl, CV_32SC1);
   // The sampled grid's points standing above the ground (occluders), and the samples' depths.
   const int grid_rows = (disparity.rows + step - 1) / step, grid_cols = (disparity.cols + step - 1) / step;
   cv::Mat occluder = cv::Mat::zeros(grid_rows, grid_cols, CV_8UC1);
@@ -158,7 +159,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
       const float h = up.dot(X) + cam_h;
       if (h > config.occluder_height_m) occluder.at<std::uint8_t>(v / step, u / step) = 255;
       // Under the plane: where the line of sight crosses it (P'), and how deep the sample is for
-      // that range (2 deep, 1 possible, 0 shallower).
+      // that range (3 deeper than below_m, 2 deep for that range only, 1 possible, 0 shallower).
       Eigen::Vector3f P = X;
       float f = 0, l = 0;
       int lvl = -1;
@@ -166,12 +167,13 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
         P = X * (cam_h / (cam_h - h));
         f = fwd.dot(P), l = right.dot(P);
         const float range = std::hypot(f, l);
-        lvl = h < -deep_below_m(config, cam_h, range)                  ? 2
+        lvl = h < -config.below_m                                      ? 3
+              : h < -deep_below_m(config, cam_h, range)                ? 2
               : h < -config.possible_below_m && range >= possible_from ? 1
                                                                        : 0;
       }
       int cf = 0, cl = 0;
-      if (std::abs(h) <= config.below_m && lvl != 2 && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
+      if (std::abs(h) <= config.below_m && lvl < 2 && cell_of(fwd.dot(X), right.dot(X), &cf, &cl)) {
         ++seen_ground.at<int>(cf, cl);
       }
       if (lvl < 0 || !cell_of(f, l, &cf, &cl)) continue;
@@ -191,7 +193,8 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     if (margin > 0 && occluder.at<std::uint8_t>(s.px.y / step, s.px.x / step) != 0) continue;
-    ++(level[i] == 2 ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
+    ++(level[i] >= 2 ? counts : shallow).at<int>(s.cell / nl, s.cell % nl);
+    if (level[i] == 3) ++below.at<int>(s.cell / nl, s.cell % nl);
     if (level[i] == 1) ++possible.at<int>(s.cell / nl, s.cell % nl);
     if (level[i] == 0 && std::hypot(s.forward, s.lateral) < possible_from) {
       ++shallow_near.at<int>(s.cell / nl, s.cell % nl);
@@ -245,10 +248,14 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
     }
   }
   // The regions' deep cells: a region with min_region_cells of them is a deep candidate, one with
-  // that many cells in all a possible one.
-  std::vector<int> deep_cells(n, 0);
+  // that many cells in all a possible one; and its cells deep by below_m itself (not only by what
+  // a hole can show at their range).
+  std::vector<int> deep_cells(n, 0), below_cells(n, 0);
   for (int i = 0; i < nf * nl; ++i) {
-    if (occupied.at<std::uint8_t>(i) == 255) ++deep_cells[regions.at<int>(i)];
+    if (occupied.at<std::uint8_t>(i) != 255) continue;
+    ++deep_cells[regions.at<int>(i)];
+    if (passes(below.at<int>(i), seen_ground.at<int>(i) + shallow_near.at<int>(i)))
+      ++below_cells[regions.at<int>(i)];
   }
   std::vector<int> keep(n, -1);  // region -> candidate index
   for (int r = 1; r < n; ++r) {
@@ -263,6 +270,7 @@ std::vector<NegativeCandidate> find_negative_candidates(const cv::Mat& disparity
     c.u0 = c.v0 = std::numeric_limits<int>::max();
     c.u1 = c.v1 = -1;
     c.deep = deep_cells[r] >= config.min_region_cells;
+    c.deep_below = below_cells[r] >= config.min_region_cells;
     out.push_back(std::move(c));
   }
   if (out.empty()) return out;
@@ -407,7 +415,8 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     }
     const NegativeCandidate& c = merged[seen[t]];
     ++track.hits;
-    track.deep_hits += c.deep ? 1 : 0;
+    track.deep_hits += c.deep_below ? 1 : 0;
+    track.range_hits += c.deep ? 1 : 0;
     track.run = track.missed == 0 ? track.run + 1 : 1;
     track.missed = track.leaving = 0;
     const GroundModel& g = *ctx.ground;
@@ -421,13 +430,14 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     for (const Eigen::Vector3f& X : hidden) {
       if (fwd.dot(X) > -config_.keep_behind_m) track.pts.push_back(X);
     }
-    // Confirmed when seen deep in confirm_frames frames; or seen in the last confirm_frames
-    // frames running, deep in two of its frames; or in the last confirm_run_frames running, deep
-    // in one. The frames a hole was only possible in (seen from range, or passing under the
-    // image's bottom edge) count when they run on unbroken, as a hole's do while the wearer nears
-    // it; a patch of ground read too low now and then breaks off.
+    // Confirmed when seen deeper than below_m in confirm_frames frames; or seen in the last
+    // confirm_frames frames running, deeper than below_m in two of them; or in the last
+    // confirm_run_frames running, deep for its range in one. The frames a hole was only possible
+    // in (seen from range, or passing under the image's bottom edge) count when they run on
+    // unbroken, as a hole's do while the wearer nears it; a patch of ground read too low now and
+    // then breaks off, and one deep for its range only needs the long run.
     const bool run_confirms = (track.run >= config_.confirm_frames && track.deep_hits >= 2) ||
-                              (track.run >= config_.confirm_run_frames && track.deep_hits >= 1);
+                              (track.run >= config_.confirm_run_frames && track.range_hits >= 1);
     if (track.id == 0 && (track.deep_hits >= config_.confirm_frames || run_confirms)) {
       track.id = ids.next();
     }

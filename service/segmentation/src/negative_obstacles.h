@@ -78,6 +78,7 @@ struct NegativeCandidate {
   /// Deep (min_region_cells cells deeper than below_m), or only possible: under the plane by more
   /// than possible_below_m where a hole could not show below_m (possible_from_m).
   bool deep = true;
+  bool deep_below = true;  ///< ... with min_region_cells cells deeper than below_m itself
   int u0 = 0, v0 = 0, u1 = 0, v1 = 0;
   std::vector<cv::Point2i> pixels;   ///< sampled pixels (top-left of their pixel_step block)
   std::vector<Eigen::Vector3f> pts;  ///< their P' (only for the deep ones)
@@ -102,12 +103,13 @@ class NegativeDetector {
     /// and those of earlier ones that have since left the image (the part of a hole under its
     /// bottom edge, which the wearer is about to step into).
     std::vector<Eigen::Vector3f> pts;
-    int hits = 0;       ///< frames seen, deep or possible
-    int deep_hits = 0;  ///< ... and deep
-    int run = 0;        ///< frames seen in a row, up to the last
-    int missed = 0;     ///< consecutive frames unseen while in view
-    int leaving = 0;    ///< consecutive frames unseen while leaving the view
-    int id = 0;         ///< 0 until confirmed
+    int hits = 0;        ///< frames seen, deep or possible
+    int deep_hits = 0;   ///< ... and deeper than below_m
+    int range_hits = 0;  ///< ... and deep for their range (deep_below_m)
+    int run = 0;         ///< frames seen in a row, up to the last
+    int missed = 0;      ///< consecutive frames unseen while in view
+    int leaving = 0;     ///< consecutive frames unseen while leaving the view
+    int id = 0;          ///< 0 until confirmed
   };
   /// Moves the tracks into this frame.
   void predict(const FrameContext& ctx);
