@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -168,6 +169,41 @@ std::pair<int, int> paint_box(cv::Mat& disp, const Rig& rig, double f, double l0
     }
   }
   return {u0, u1};
+}
+
+/// Moves every third sampled pixel (pixel_step 4) of `disp` lying more than 0.1 m under the
+/// plane along its line of sight to `depth_m` under it: the noisy tail of a pit floor's reading.
+void read_every_third_at(cv::Mat& disp, const Rig& rig, double depth_m) {
+  const pipeline::RectifiedGeometry& g = rig.geometry;
+  const GroundModel ground = rig.ground();
+  const double fb = g.f_px * g.baseline_m;
+  for (int v = 0; v < disp.rows; v += 4) {
+    for (int u = 0; u < disp.cols; u += 4) {
+      float& d = disp.at<float>(v, u);
+      if (!(d > 0) || (u / 4 + v / 4) % 3 != 0) continue;
+      const Eigen::Vector3d ray((u + 0.5 - g.cx) / g.f_px, (v + 0.5 - g.cy) / g.f_px, 1);
+      const double z = fb / d, h = ground.up.dot(ray * z) + ground.d;
+      if (h < -0.1) d = static_cast<float>(fb / (-(ground.d + depth_m) / ground.up.dot(ray)));
+    }
+  }
+}
+
+TEST(NegativeObstacles, APitFloorJustShallowerThanBelowMWithANoisyTailIsNoHole) {
+  // 0.185 m deep 2.2 m ahead: the rim hides the first 0.25 m of its floor, so the cells the
+  // floor's lines of sight cross there see no ground. A third of its samples reading 0.23 m is
+  // noise on a shallow pit; two thirds reading 0.23 m (one 0.185 m) a pit deeper than below_m.
+  const Rig rig;
+  const Pit pothole{2.2, 2.8, -0.4, 0.4, 0.185};
+  cv::Mat shallow = rig.render({pothole}, 0);
+  read_every_third_at(shallow, rig, 0.23);
+  // At most possible (a tentative blocker), never deep.
+  for (const NegativeCandidate& c : find_negative_candidates(shallow, rig.geometry, rig.ground(), {}, {}))
+    EXPECT_FALSE(c.deep);
+  cv::Mat deep = rig.render({{2.2, 2.8, -0.4, 0.4, 0.23}}, 0);
+  read_every_third_at(deep, rig, 0.185);
+  const std::vector<NegativeCandidate> c = find_negative_candidates(deep, rig.geometry, rig.ground(), {}, {});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_TRUE(c[0].deep);
 }
 
 TEST(NegativeObstacles, DeepPixelsBesideAnObstacleAreNoHole) {
@@ -364,6 +400,91 @@ TEST(NegativeObstacles, HoleMissingFromOneFrameIsStillConfirmed) {
   const std::vector<Pit> hole{{3.0, 3.6, -0.3, 0.3, 0.8}};
   // Seen in frames 0, 2 and 3: confirmed in frame 3.
   EXPECT_EQ(reported_counts({hole, {}, hole, hole, hole}), (std::vector<std::size_t>{0, 0, 0, 1, 1}));
+}
+
+TEST(NegativeObstacles, TheDepthTestFollowsWhatAHoleCanShowAtRange) {
+  // From 1.6 m a hole 0.5 m long shows 0.2 m of its far wall 4 m away, 0.16 m 5 m away.
+  const NegativeConfig c;
+  EXPECT_NEAR(possible_from_m(c, 1.6f), 4.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(deep_below_m(c, 1.6f, 2.0f), c.below_m);
+  EXPECT_FLOAT_EQ(deep_below_m(c, 1.6f, 4.0f), c.below_m);
+  EXPECT_NEAR(deep_below_m(c, 1.6f, 5.0f), 0.16f, 1e-5f);
+}
+
+/// The one candidate of `pits` seen from the foot point, or nullopt.
+std::optional<NegativeCandidate> only_candidate(const std::vector<Pit>& pits) {
+  const Rig rig;
+  std::vector<NegativeCandidate> c =
+      find_negative_candidates(rig.render(pits, 0), rig.geometry, rig.ground(), {}, {});
+  if (c.size() != 1) return std::nullopt;
+  return std::move(c.front());
+}
+
+// A deep hole 4.4 m ahead: 0.4 m long its far wall shows 0.15 m down (0.4 * 1.6 / 4.4), 0.6 m long
+// 0.22 m.
+const Pit kFarShortHole{4.4, 4.8, -0.4, 0.4, 1.0}, kFarLongHole{4.4, 5.0, -0.4, 0.4, 1.0};
+
+TEST(NegativeObstacles, AFarHoleThatShowsLessThanBelowMIsPossible) {
+  const auto possible = only_candidate({kFarShortHole});
+  ASSERT_TRUE(possible.has_value());
+  EXPECT_FALSE(possible->deep);
+  const auto deep = only_candidate({kFarLongHole});
+  ASSERT_TRUE(deep.has_value());
+  EXPECT_TRUE(deep->deep);
+  // Nearer than possible_from_m the same shallow reading is a shallow pit: nothing.
+  EXPECT_FALSE(only_candidate({{2.5, 3.1, -0.4, 0.4, 0.15}}).has_value());
+}
+
+TEST(NegativeObstacles, APossibleHoleIsATentativeBlockerButNoObject) {
+  const std::vector<NegativeResult> frames = run({kFarShortHole}, 6, 0.0);
+  for (const NegativeResult& r : frames) {
+    EXPECT_TRUE(r.objects.empty());
+    EXPECT_TRUE(r.blockers.empty());
+    EXPECT_FALSE(r.tentative_blockers.empty());
+  }
+}
+
+TEST(NegativeObstacles, AShallowPitWalkedTowardsFromRangeIsNeverReported) {
+  // 0.15 m deep, 0.6 m long: possible while far, shallow once near; never deep.
+  for (const NegativeResult& r : run({{4.6, 5.2, -0.4, 0.4, 0.15}}, 20, 0.15)) EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(NegativeObstacles, FramesAHoleWasPossibleInConfirmItWhenItIsFirstSeenDeep) {
+  ASSERT_EQ(NegativeConfig{}.confirm_run_frames, 6);
+  const std::vector<Pit> possible{kFarShortHole}, deep{kFarLongHole};
+  // Possible in five frames running, deep in the sixth: reported at once.
+  EXPECT_EQ(reported_counts({possible, possible, possible, possible, possible, deep, deep}),
+            (std::vector<std::size_t>{0, 0, 0, 0, 0, 1, 1}));
+  // Deep twice, then possible in the third frame running (a hole passing under the image's
+  // bottom edge leaves the top of its far wall): reported in the third.
+  EXPECT_EQ(reported_counts({deep, deep, possible, possible}), (std::vector<std::size_t>{0, 0, 1, 1}));
+  // A short run with one deep frame (stereo flicker beside an obstacle far ahead): not reported.
+  EXPECT_EQ(reported_counts({possible, deep, possible, {}, {}, {}}), std::vector<std::size_t>(6, 0));
+  // Possible sightings with gaps, deep once: a patch read too low now and then, never reported.
+  EXPECT_EQ(reported_counts({possible, {}, deep, {}, possible, {}}), std::vector<std::size_t>(6, 0));
+  // Seen possible only, however long: never reported.
+  EXPECT_EQ(reported_counts(std::vector<std::vector<Pit>>(8, possible)), std::vector<std::size_t>(8, 0));
+}
+
+TEST(NegativeObstacles, AHoleWalkedTowardsFromRangeIsReportedWhenFirstSeenDeep) {
+  // 0.5 m long: its far wall shows below_m from 4 m (0.5 * 1.6 / 0.2), its depth test passes from
+  // about 4.1 m (deep_below_m at its near rim, the stereo of the synthetic scene exact). Walked
+  // towards from 5 m at 0.1 m a frame it has been possible for frames by then: reported in the
+  // first frame it is deep.
+  const Pit hole{5.0, 5.5, -0.4, 0.4, 1.0};
+  const std::vector<NegativeResult> frames = run({hole}, 16, 0.1);
+  const Rig rig;
+  int first_deep = -1, first_reported = -1;
+  for (int k = 0; k < 16; ++k) {
+    const GroundModel g = rig.ground();
+    if (first_reported < 0 && !frames[k].objects.empty()) first_reported = k;
+    if (first_deep < 0) {
+      const auto c = find_negative_candidates(rig.render({hole}, k * 0.1), rig.geometry, g, {}, {});
+      if (std::any_of(c.begin(), c.end(), [](const NegativeCandidate& x) { return x.deep; })) first_deep = k;
+    }
+  }
+  ASSERT_GE(first_deep, NegativeConfig{}.confirm_run_frames - 1);  // possible in the frames before
+  EXPECT_EQ(first_reported, first_deep);
 }
 
 TEST(NegativeObstacles, TwoHolesApartAreTwoObjects) {
