@@ -466,6 +466,22 @@ TEST(NegativeObstacles, FramesAHoleWasPossibleInConfirmItWhenItIsFirstSeenDeep) 
   EXPECT_EQ(reported_counts(std::vector<std::vector<Pit>>(8, possible)), std::vector<std::size_t>(8, 0));
 }
 
+TEST(NegativeObstacles, DeepSightingsBeyondPossibleFromMConfirmOnlyInARun) {
+  // Beyond possible_from_m (4 m from 1.6 m) a reading deeper than below_m is as likely stereo
+  // flicker as a long hole: three deep sightings with gaps there (as beside clutter 4.2-4.9 m
+  // ahead) are not reported, the same three frames running are, and nearer than possible_from_m
+  // gaps still confirm (AHoleSeenInEveryThirdFrameIsConfirmedOnItsThirdSighting).
+  const Pit far{4.4, 5.0, -0.4, 0.4, 1.0};
+  const auto c = only_candidate({far});
+  ASSERT_TRUE(c.has_value());
+  ASSERT_TRUE(c->deep_below);
+  const auto h = static_cast<float>(kHeight);
+  ASSERT_GT(std::sqrt(c->nearest_m * c->nearest_m - h * h), possible_from_m({}, h));
+  const std::vector<Pit> hole{far};
+  EXPECT_EQ(reported_counts({hole, {}, hole, {}, hole, {}}), std::vector<std::size_t>(6, 0));
+  EXPECT_EQ(reported_counts({hole, hole, hole}), (std::vector<std::size_t>{0, 0, 1}));
+}
+
 TEST(NegativeObstacles, AHoleWalkedTowardsFromRangeIsReportedWhenFirstSeenDeep) {
   // 0.5 m long: its far wall shows below_m from 4 m (0.5 * 1.6 / 0.2), its depth test passes from
   // about 4.1 m (deep_below_m at its near rim, the stereo of the synthetic scene exact). Walked

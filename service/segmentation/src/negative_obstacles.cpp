@@ -414,12 +414,16 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
       continue;
     }
     const NegativeCandidate& c = merged[seen[t]];
-    ++track.hits;
-    track.deep_hits += c.deep_below ? 1 : 0;
-    track.range_hits += c.deep ? 1 : 0;
-    track.run = track.missed == 0 ? track.run + 1 : 1;
-    track.missed = track.leaving = 0;
     const GroundModel& g = *ctx.ground;
+    const auto cam_h = static_cast<float>(g.d);
+    const float near_range = std::sqrt(std::max(0.0f, c.nearest_m * c.nearest_m - cam_h * cam_h));
+    ++track.hits;
+    if (track.missed != 0) track.run = track.run_deep = track.run_range = 0;
+    ++track.run;
+    track.run_deep += c.deep_below ? 1 : 0;
+    track.run_range += c.deep ? 1 : 0;
+    track.near_deep_hits += c.deep_below && near_range < possible_from_m(config_, cam_h) ? 1 : 0;
+    track.missed = track.leaving = 0;
     track.corners[0] = on_ground(g, c.box.f0, c.box.l0), track.corners[1] = on_ground(g, c.box.f0, c.box.l1);
     track.corners[2] = on_ground(g, c.box.f1, c.box.l1), track.corners[3] = on_ground(g, c.box.f1, c.box.l0);
     // The points seen now, and those of before that have left the image (still there, unseen)
@@ -430,15 +434,21 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     for (const Eigen::Vector3f& X : hidden) {
       if (fwd.dot(X) > -config_.keep_behind_m) track.pts.push_back(X);
     }
-    // Confirmed when seen deeper than below_m in confirm_frames frames; or seen in the last
-    // confirm_frames frames running, deeper than below_m in two of them; or in the last
-    // confirm_run_frames running, deep for its range in one. The frames a hole was only possible
-    // in (seen from range, or passing under the image's bottom edge) count when they run on
-    // unbroken, as a hole's do while the wearer nears it; a patch of ground read too low now and
-    // then breaks off, and one deep for its range only needs the long run.
-    const bool run_confirms = (track.run >= config_.confirm_frames && track.deep_hits >= 2) ||
-                              (track.run >= config_.confirm_run_frames && track.range_hits >= 1);
-    if (track.id == 0 && (track.deep_hits >= config_.confirm_frames || run_confirms)) {
+    // Confirmed when seen deeper than below_m in confirm_frames frames nearer than
+    // possible_from_m; or seen in the last confirm_frames frames running, deeper than below_m in
+    // two of them; or in the last confirm_run_frames running, deep for its range in one. The
+    // frames a hole was only possible in (seen from range, or passing under the image's bottom
+    // edge) count when they run on unbroken, as a hole's do while the wearer nears it; a patch of
+    // ground read too low now and then breaks off, and one deep for its range only needs the long
+    // run. Beyond possible_from_m the deep sightings count only within a run too: there a hole
+    // shows below_m only when longer than possible_hole_width_m, and a ground point's height error
+    // along the ray grows with the square of its range (2 cm a 0.25 px disparity error at 4.5 m, a
+    // plane 0.5 deg off 4 cm more), so stereo flicker reads deep now and then: deep in 3 of 7
+    // frames 4.2-4.9 m ahead beside clutter (development seed 32 of cluttered), in 2 of 10 with
+    // possible ones between beside boxes (seed 33 of boxes_and_poles), where no hole was.
+    const bool run_confirms = (track.run >= config_.confirm_frames && track.run_deep >= 2) ||
+                              (track.run >= config_.confirm_run_frames && track.run_range >= 1);
+    if (track.id == 0 && (track.near_deep_hits >= config_.confirm_frames || run_confirms)) {
       track.id = ids.next();
     }
     if (track.id == 0)

@@ -103,13 +103,16 @@ class NegativeDetector {
     /// and those of earlier ones that have since left the image (the part of a hole under its
     /// bottom edge, which the wearer is about to step into).
     std::vector<Eigen::Vector3f> pts;
-    int hits = 0;        ///< frames seen, deep or possible
-    int deep_hits = 0;   ///< ... and deeper than below_m
-    int range_hits = 0;  ///< ... and deep for their range (deep_below_m)
-    int run = 0;         ///< frames seen in a row, up to the last
-    int missed = 0;      ///< consecutive frames unseen while in view
-    int leaving = 0;     ///< consecutive frames unseen while leaving the view
-    int id = 0;          ///< 0 until confirmed
+    int hits = 0;  ///< frames seen, deep or possible
+    /// ... and deeper than below_m with their near rim nearer than possible_from_m (a sighting
+    /// that counts across gaps)
+    int near_deep_hits = 0;
+    int run = 0;        ///< frames seen in a row, up to the last
+    int run_deep = 0;   ///< ... deeper than below_m in this many of them
+    int run_range = 0;  ///< ... deep for their range (deep_below_m) in this many
+    int missed = 0;     ///< consecutive frames unseen while in view
+    int leaving = 0;    ///< consecutive frames unseen while leaving the view
+    int id = 0;         ///< 0 until confirmed
   };
   /// Moves the tracks into this frame.
   void predict(const FrameContext& ctx);

@@ -107,8 +107,9 @@ struct NegativeConfig {
   /// more (potholes, missing covers). Beyond possible_from_m a sample is also deep when it lies
   /// more than this * camera height / range under the plane (deep_below_m): all such a hole shows.
   float possible_hole_width_m = 0.5f;
-  /// Frames a candidate must be seen deep in before it is reported; or seen in as many frames in
-  /// a row, deep in two; or in confirm_run_frames in a row, deep in one (negative_obstacles.cpp) ...
+  /// Frames a candidate must be seen deep in (nearer than possible_from_m) before it is reported;
+  /// or seen in as many frames in a row, deep in two of them; or in confirm_run_frames in a row,
+  /// deep for its range in one of them (negative_obstacles.cpp) ...
   int confirm_frames = 3;
   /// The development seeds' 0.5-0.6 m holes approached from 5 m were possible in 6-11 frames in a
   /// row before they were first deep; stereo flicker 4.5-5 m ahead beside boxes (seed 31 of
