@@ -31,6 +31,11 @@ struct WallLine {
   float nl = 0, nf = 0, c = 0, t0 = 0, t1 = 0;
   float distance(float l, float f) const { return std::abs(nl * l + nf * f - c); }
   float along(float l, float f) const { return -nf * l + nl * f; }
+  /// Is the top-view point (l, f) the wall's: within tol of its line, between its ends widened by tol?
+  bool holds(float l, float f, float tol) const {
+    const float t = along(l, f);
+    return distance(l, f) < tol && t >= t0 - tol && t <= t1 + tol;
+  }
 };
 
 /// Refits `line` to its inliers (least squares in the top view: the points' principal direction
@@ -287,10 +292,7 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     if (!found) break;
     const WallLine best = *found;
     walls.push_back(best);
-    const auto on_best = [&](const TopPoint& p) {
-      const float t = best.along(p.l, p.f);
-      return best.distance(p.l, p.f) < tol && t >= best.t0 - tol && t <= best.t1 + tol;
-    };
+    const auto on_best = [&](const TopPoint& p) { return best.holds(p.l, p.f, tol); };
     // Its points, and what it hides (no second wall from its fringe behind it).
     SliceTops best_tops(best, tol);
     for (const TopPoint& p : sample) {
@@ -317,10 +319,9 @@ WallPoints extract_walls(const FrameContext& ctx, const std::vector<std::uint8_t
     if (selected[i] == 0) continue;
     const float l = right.dot(pts[i].p_cam), f = forward.dot(pts[i].p_cam);
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      const float t = walls[w].along(l, f);
-      if (walls[w].distance(l, f) < tol && t >= walls[w].t0 - tol && t <= walls[w].t1 + tol) {
+      if (walls[w].holds(l, f, tol)) {
         out.point_wall[i] = static_cast<int>(w);
-        tops[w].add(t, ctx.height[i]);
+        tops[w].add(walls[w].along(l, f), ctx.height[i]);
         break;
       }
     }
