@@ -417,7 +417,6 @@ NegativeResult NegativeDetector::process(const FrameContext& ctx, IdAllocator& i
     const GroundModel& g = *ctx.ground;
     const auto cam_h = static_cast<float>(g.d);
     const float near_range = std::sqrt(std::max(0.0f, c.nearest_m * c.nearest_m - cam_h * cam_h));
-    ++track.hits;
     if (track.missed != 0) track.run = track.run_deep = track.run_range = 0;
     ++track.run;
     track.run_deep += c.deep_below ? 1 : 0;

@@ -103,9 +103,8 @@ class NegativeDetector {
     /// and those of earlier ones that have since left the image (the part of a hole under its
     /// bottom edge, which the wearer is about to step into).
     std::vector<Eigen::Vector3f> pts;
-    int hits = 0;  ///< frames seen, deep or possible
-    /// ... and deeper than below_m with their near rim nearer than possible_from_m (a sighting
-    /// that counts across gaps)
+    /// Frames seen deeper than below_m with their near rim nearer than possible_from_m (a
+    /// sighting that counts across gaps)
     int near_deep_hits = 0;
     int run = 0;        ///< frames seen in a row, up to the last
     int run_deep = 0;   ///< ... deeper than below_m in this many of them
